@@ -11,7 +11,7 @@ import yaml
 from taunav.commands import worlds
 from taunav.sim.world import bundled_world_ids, load_world
 
-GAZEBO = Path("../shared/data/gazebo-worlds")
+GAZEBO = Path(__file__).resolve().parent.parent / "data" / "gazebo-worlds"
 
 
 def run(argv: list[str]) -> int:

@@ -9,7 +9,7 @@ import numpy as np
 
 from taunav.types import FlowField
 
-MIDDLEBURY = Path("../shared/data/middlebury")
+MIDDLEBURY = Path(__file__).resolve().parent.parent / "data" / "middlebury"
 
 
 def texture(rng: np.random.Generator, *, width_px: int, height_px: int, sigma_px: float = 1.5):

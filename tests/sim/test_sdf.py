@@ -15,7 +15,7 @@ from taunav import WorldError
 from taunav.sim.sdf import SdfImportWarning, load_sdf_world, world_dict_from_sdf
 from taunav.sim.world import Pose2D, World, world_from_dict
 
-GAZEBO = Path("../shared/data/gazebo-worlds")
+GAZEBO = Path(__file__).resolve().parent.parent / "data" / "gazebo-worlds"
 
 MATERIAL = """<material><script><uri>file://media/materials/scripts/gazebo.material</uri>
 <name>{name}</name></script></material>"""

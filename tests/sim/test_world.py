@@ -34,6 +34,9 @@ from taunav.sim.world import (
     world_to_dict,
 )
 
+# The reference implementation's Gazebo worlds, shipped with the tests (see tests/data/README.md).
+GAZEBO = Path(__file__).resolve().parent.parent / "data" / "gazebo-worlds"
+
 # The example of DESIGN.md section 4, verbatim (its start at (0, 0) is 1 m from both walls).
 DESIGN_EXAMPLE = """
 name: l-turn
@@ -90,7 +93,7 @@ def test_bundled_ids_are_sorted_and_include_corridor() -> None:
 def test_corridor_matches_the_reference_gazebo_world() -> None:
     world = load_world("corridor")
     assert world.source == "corridor.yaml"
-    # ../shared/data/gazebo-worlds/corridor.world: 0.15 m thick walls centred at x = +-1.925,
+    # tests/data/gazebo-worlds/corridor.world: 0.15 m thick walls centred at x = +-1.925,
     # six 3 m segments every 2.85 m centred from y = -7.125 to 7.125, so inner faces at
     # x = +-(1.925 - 0.075) = +-1.85 and ends at y = +-(7.125 + 1.5) = +-8.625.
     segments = world_segments(world)
@@ -111,7 +114,7 @@ def test_corridor_matches_the_reference_gazebo_world() -> None:
 
 
 def test_corridor_reference_file_has_the_wall_layout_we_copied() -> None:
-    text = Path("../shared/data/gazebo-worlds/corridor.world").read_text(encoding="utf-8")
+    text = (GAZEBO / "corridor.world").read_text(encoding="utf-8")
     assert text.count("<size>3 0.15 2.5</size>") == 24  # 12 walls, visual + collision each
     for y in ("7.125", "4.275", "1.425"):
         assert f"1.925 {y} 0 0 -0 1.5708" in text
