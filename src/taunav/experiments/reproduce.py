@@ -1371,7 +1371,9 @@ def render_report(results: Sequence[StudyResult], *, fast: bool) -> str:
         "",
         (
             f"Mode: {'fast (fewer samples, coarser grids)' if fast else 'full'}. "
-            "Thesis: `../shared/seeds/000_871a48b95f473c4a.txt`; errata: `ERRATA.md`."
+            'Thesis: "Dictionary of motion primitives for vision-based navigation using Optical '
+            "Flow\" (master's thesis, Politecnico di Torino / Boston University); errata: "
+            "`ERRATA.md`."
         ),
         "",
         (

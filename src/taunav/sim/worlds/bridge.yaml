@@ -1,5 +1,5 @@
 # bridge -- trees on the right, then a truss bridge (thesis fig. 8.9).
-# Dimensions: bridge_tree.world (../shared/data/gazebo-worlds), its state poses: pine trees at
+# Dimensions: bridge_tree.world (tests/data/gazebo-worlds), its state poses: pine trees at
 # their positions (radius 0.3 m, mesh not available), three filler trees in the bend so the outer
 # side has no gap; the truss_bridge mesh at (-1.726, 6.173), yaw 0.820 rad, is approximated by two
 # 2 m railings 3.2 m apart along the model's y axis (heading 137 deg; the tree line leads into it),

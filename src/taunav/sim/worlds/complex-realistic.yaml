@@ -1,5 +1,5 @@
 # complex-realistic -- complex realistic garden (thesis fig. 8.14).
-# Dimensions: house_garden_2.world (../shared/data/gazebo-worlds), its state poses: pine trees
+# Dimensions: house_garden_2.world (tests/data/gazebo-worlds), its state poses: pine trees
 # (radius 0.3 m) and oak trees (0.4 m) as pillars with noise bark, the hedged garden block
 # ("house_garden", Gazebo/Grass walls) as one noise-textured wall, prius_hybrid as a 4.5 m x
 # 1.8 m box, fountain as a pillar (radius 0.5 m, guessed), person_walking as a pillar. The House 3

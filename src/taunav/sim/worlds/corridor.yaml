@@ -1,5 +1,5 @@
 # Straight corridor of the thesis (fig. 8.2), after the reference implementation's Gazebo world
-# ../shared/data/gazebo-worlds/corridor.world (model "Corridor", in its own frame): two rows of
+# tests/data/gazebo-worlds/corridor.world (model "Corridor", in its own frame): two rows of
 # six 3 m x 0.15 m x 2.5 m walls, centred at x = -1.925 and x = +1.925 and at y = -7.125 ...
 # +7.125 every 2.85 m, so each row runs from y = -8.625 to y = +8.625. Walls are planes here;
 # they sit on the inner faces of the 0.15 m thick Gazebo walls (x = +-1.85), which is all the

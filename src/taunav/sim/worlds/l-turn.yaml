@@ -1,5 +1,5 @@
 # l-turn -- L turn (thesis fig. 8.8), Bernoulli p = 0.05.
-# Dimensions: corridor_L.world of the reference implementation (../shared/data/gazebo-worlds),
+# Dimensions: corridor_L.world of the reference implementation (tests/data/gazebo-worlds),
 # in its coordinates: 0.15 m walls with centres at x = 5.731 / 8.581 and y = 5.731 / 8.581,
 # running to -8.594 m; the polylines here are the inner faces (corridor 2.70 m wide). Both ends
 # closed (the Gazebo world leaves them open; its grey backing walls are hidden and dropped).

@@ -1,5 +1,5 @@
 # single-wall -- one wall on the left (thesis fig. 8.12), Bernoulli p = 0.05.
-# Dimensions: one_wall.world (../shared/data/gazebo-worlds): six 3 m x 0.15 m boxes centred on
+# Dimensions: one_wall.world (tests/data/gazebo-worlds): six 3 m x 0.15 m boxes centred on
 # x = -0.995, y -8.63..8.62; the polyline is the face towards the robot (x = -0.92). The robot
 # starts 0.92 m from it, as at the Gazebo origin.
 name: single-wall
