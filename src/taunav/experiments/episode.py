@@ -295,6 +295,7 @@ def run_episode(
         collided=bool(info["collided"]), goal_reached=bool(info["goal_reached"]),
         truncated=bool(truncated), frames=len(record.t_s),
         wall_time_s=time.perf_counter() - wall_start,
+        goal_xy_m=None if env.world.goal is None else (env.world.goal.x_m, env.world.goal.y_m),
     )  # fmt: skip
     if out is not None:
         write_run_artefacts(out, world=env.world, record=record, metrics=metrics, config=cfg,

@@ -110,6 +110,9 @@ class WorldSummary:
         runs: Episodes.
         success_rate: Fraction of successful episodes.
         collisions: Episodes that ended in a collision.
+        timeouts: Episodes the time limit ended while the robot was still moving.
+        blocked: Episodes in which the robot stopped for good (``outcome`` ``blocked``).
+        mean_spl: Mean success weighted by path length (None without a centreline).
         mean_min_clearance_m: Mean over episodes of the minimum clearance.
         mean_centreline_rms_m: Mean centreline RMS (None without a centreline).
         mean_time_s: Mean simulated duration.
@@ -119,6 +122,9 @@ class WorldSummary:
     runs: int
     success_rate: float
     collisions: int
+    timeouts: int
+    blocked: int
+    mean_spl: float | None
     mean_min_clearance_m: float | None
     mean_centreline_rms_m: float | None
     mean_time_s: float
@@ -144,6 +150,9 @@ def summarise(results: Sequence[Mapping[str, Any]]) -> list[WorldSummary]:
                 runs=len(runs),
                 success_rate=sum(bool(r["success"]) for r in runs) / len(runs),
                 collisions=sum(bool(r["collided"]) for r in runs),
+                timeouts=sum(r.get("outcome") == "timeout" for r in runs),
+                blocked=sum(r.get("outcome") == "blocked" for r in runs),
+                mean_spl=_mean(r.get("spl") for r in runs),
                 mean_min_clearance_m=_mean(r["min_clearance_m"] for r in runs),
                 mean_centreline_rms_m=_mean(r["centreline_rms_m"] for r in runs),
                 mean_time_s=_mean(r["time_s"] for r in runs) or 0.0,
@@ -153,7 +162,7 @@ def summarise(results: Sequence[Mapping[str, Any]]) -> list[WorldSummary]:
 
 
 def format_table(summaries: Sequence[WorldSummary]) -> str:
-    """A plain-text table: world, runs, success rate, collisions, clearance, RMS, time."""
+    """A plain-text table: world, runs, success, SPL, outcomes, clearance, RMS, time."""
 
     def num(value: float | None, spec: str) -> str:
         return "-" if value is None else format(value, spec)
@@ -162,13 +171,17 @@ def format_table(summaries: Sequence[WorldSummary]) -> str:
         "world",
         "runs",
         "success",
+        "SPL",
         "collisions",
+        "timeouts",
+        "blocked",
         "min clear [m]",
         "centre RMS [m]",
         "time [s]",
     )
     rows = [
-        (s.world, str(s.runs), f"{100 * s.success_rate:.0f}%", str(s.collisions),
+        (s.world, str(s.runs), f"{100 * s.success_rate:.0f}%", num(s.mean_spl, ".2f"),
+         str(s.collisions), str(s.timeouts), str(s.blocked),
          num(s.mean_min_clearance_m, ".2f"), num(s.mean_centreline_rms_m, ".3f"),
          num(s.mean_time_s, ".1f"))
         for s in summaries
