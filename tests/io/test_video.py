@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import av
 import cv2
 import numpy as np
 import pytest
 
 from taunav.errors import InputError
 from taunav.io.atomic import atomic_path, write_text_atomic
-from taunav.io.video import VideoWriter, iter_frames
+from taunav.io.video import VIDEO_CODEC, VideoWriter, iter_frames, video_codec
 
 
 def _frames(n: int) -> list[np.ndarray]:
@@ -84,3 +85,37 @@ def test_atomic_text(tmp_path) -> None:
         raise ValueError("boom")
     assert path.read_text() == "hello"
     assert sorted(p.name for p in path.parent.iterdir()) == ["a.txt"]
+
+
+@pytest.mark.parametrize(("size_px", "fps"), [((64, 48), 20.0), ((63, 47), 29.97)])
+def test_written_video_is_h264_that_browsers_play(tmp_path, size_px, fps) -> None:
+    # Browsers play H.264 in MP4 (yuv420p), not OpenCV's default MPEG-4 Part 2 (mp4v).
+    path = tmp_path / "v.mp4"
+    width, height = size_px
+    with VideoWriter(path, fps=fps, size_px=size_px) as writer:
+        for frame in _frames(5):
+            writer.write(np.ascontiguousarray(frame[:height, :width]))
+        writer.write(np.zeros((height, width, 3), np.uint8))  # BGR frames too
+    assert video_codec(path) == VIDEO_CODEC == "h264"
+    with av.open(str(path)) as container:
+        stream = container.streams.video[0]
+        assert stream.codec_context.pix_fmt == "yuv420p"
+        assert stream.codec_context.profile in {"High", "Main", "Constrained Baseline"}
+        assert float(stream.average_rate) == pytest.approx(fps, rel=1e-3)
+        decoded = [f.to_ndarray(format="gray") for f in container.decode(stream)]
+    assert len(decoded) == 6
+    # odd sizes are padded to even by one black column/row
+    assert decoded[0].shape == (height + height % 2, width + width % 2)
+    # lossy, but close: the mean absolute error of a random frame stays small at crf 23
+    first = _frames(1)[0][:height, :width].astype(float)
+    assert float(np.mean(np.abs(decoded[0][:height, :width] - first))) < 40.0
+    # the index is at the front: 'moov' precedes 'mdat' (progressive playback in a browser)
+    data = path.read_bytes()
+    assert data.index(b"moov") < data.index(b"mdat")
+
+
+def test_video_codec_of_a_non_video(tmp_path) -> None:
+    path = tmp_path / "x.mp4"
+    path.write_bytes(b"nothing")
+    with pytest.raises(InputError, match=r"x\.mp4"):
+        video_codec(path)

@@ -32,8 +32,9 @@ def main(args: argparse.Namespace) -> int:
     out = Path("out/run") if args.out is None else args.out
     metrics = run_episode(args.world, seed=args.seed, config=config, out_dir=out,
                           video=not args.no_video)  # fmt: skip
-    summary = {k: metrics.to_json()[k] for k in ("world", "seed", "success", "collided",
-                                                  "goal_reached", "time_s", "min_clearance_m",
+    summary = {k: metrics.to_json()[k] for k in ("world", "seed", "success", "outcome",
+                                                  "collided", "goal_reached", "time_s", "spl",
+                                                  "min_clearance_m",
                                                   "centreline_rms_m")}  # fmt: skip
     print(json.dumps(summary), file=sys.stdout)
     print(f"wrote {out}/", file=sys.stderr)
