@@ -168,3 +168,84 @@ def test_flow_bag_without_the_topic_exits_2(tmp_path, capsys) -> None:
     err = capsys.readouterr().err
     assert "/front/image_raw" in err
     assert len(err.strip().splitlines()) == 1
+
+
+def test_set_and_config_reach_perception(folder, tmp_path, capsys):
+    base = [str(folder), "--fps", "10", "--no-progress"]
+    # --set perception.mode=thesis is --mode thesis: the same taus.csv
+    assert run([*base, "--out", str(tmp_path / "a"), "--mode", "thesis"]) == 0
+    assert run([*base, "--out", str(tmp_path / "b"), "--set", "perception.mode=thesis"]) == 0
+    a = (tmp_path / "a" / "taus.csv").read_text(encoding="utf-8")
+    assert a == (tmp_path / "b" / "taus.csv").read_text(encoding="utf-8")
+    # tau.min_count above any region's feature count leaves every region empty
+    config = tmp_path / "flow.yaml"
+    config.write_text("tau:\n  min_count: 100000\nperception:\n  detector: fast\n", "utf-8")
+    assert run([*base, "--out", str(tmp_path / "c"), "--config", str(config)]) == 0
+    _, rows = read_csv(tmp_path / "c" / "taus.csv")
+    assert all(row["tau_far_left_s"] == "" and int(row["n_far_left"]) > 0 for row in rows)
+    # a key of another section is validated, then reported as not used
+    assert run([*base, "--out", str(tmp_path / "d"), "--set", "spa.alpha_s=0.3"]) == 0
+    assert "not used by flow: spa.alpha_s" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("extra", "message"),
+    [
+        (["--set", "perception.detectr=orb"], "did you mean 'perception.detector'"),
+        (["--set", "perception.detector=sift"], "perception.detector"),
+        (["--mode", "tracked", "--set", "perception.mode=thesis"], "contradicts"),
+        (["--undistort"], "--undistort needs --camera-info"),
+    ],
+)
+def test_bad_perception_options_exit_2_with_one_line(folder, tmp_path, capsys, extra, message):
+    out = tmp_path / "out"
+    assert run([str(folder), "--fps", "10", "--out", str(out), "--no-progress", *extra]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1
+    assert message in err
+    assert not (out / "taus.csv").exists()
+
+
+FX_PX, K1 = 200.0, -0.24  # a strong barrel lens, as the real indoor sequence's (k1 ~ -0.24)
+
+
+def _distort(image: np.ndarray) -> np.ndarray:
+    # The distorted image at pixel q shows the ideal image at undistort(q): remap with the
+    # undistorted position of every distorted pixel (OpenCV's own radial model).
+    k = np.array([[FX_PX, 0, (W - 1) / 2], [0, FX_PX, (H - 1) / 2], [0, 0, 1]])
+    grid = np.stack(np.meshgrid(np.arange(W), np.arange(H)), axis=-1).reshape(-1, 1, 2)
+    ideal = cv2.undistortPoints(grid.astype(np.float64), k, np.array([K1, 0, 0, 0]), P=k)
+    maps = ideal.reshape(H, W, 2).astype(np.float32)
+    return cv2.remap(image, maps[..., 0], maps[..., 1], cv2.INTER_LINEAR)
+
+
+def test_camera_info_undistorts_a_barrel_lens(tmp_path):
+    # Zoom by s per frame about the principal point: every ideal feature has
+    # tau = s dt / (s - 1) = 1.03 * 0.1 / 0.03 = 3.433 s (the test above). Radial distortion
+    # p_d = p (1 + k1 r^2) moves a feature at p_d' = p' (1 + 3 k1 r^2), so the distorted tau is
+    # tau (1 + k1 r^2) / (1 + 3 k1 r^2): about 20 % too long in the outer regions at k1 = -0.24.
+    folder = tmp_path / "barrel"
+    folder.mkdir()
+    for index, frame in enumerate(frames()):
+        cv2.imwrite(str(folder / f"frame_{index:04d}.png"), _distort(frame))
+    info = tmp_path / "camera.yaml"
+    info.write_text(
+        f"image_width: {W}\nimage_height: {H}\n"
+        f"camera_matrix: {{rows: 3, cols: 3, data: [{FX_PX}, 0, {(W - 1) / 2}, 0, {FX_PX}, "
+        f"{(H - 1) / 2}, 0, 0, 1]}}\n"
+        f"distortion_coefficients: {{rows: 1, cols: 5, data: [{K1}, 0, 0, 0, 0]}}\n",
+        encoding="utf-8",
+    )
+    base = [str(folder), "--fps", "10", "--no-progress", "--mode", "thesis"]
+    assert run([*base, "--out", str(tmp_path / "raw"), "--camera-info", str(info)]) == 0
+    assert (
+        run([*base, "--out", str(tmp_path / "ud"), "--camera-info", str(info), "--undistort"]) == 0
+    )
+
+    def far_taus(out: str) -> np.ndarray:
+        _, rows = read_csv(tmp_path / out / "taus.csv")
+        return np.array([float(r[f"tau_{n}_s"]) for r in rows for n in ("far_left", "far_right")])
+
+    raw, undistorted = far_taus("raw"), far_taus("ud")
+    assert np.all(np.abs(raw / 3.4333 - 1) > 0.08)
+    assert undistorted == pytest.approx(3.4333, rel=0.03)

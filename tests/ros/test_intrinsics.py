@@ -159,3 +159,36 @@ def test_undistort_flow_recovers_the_pinhole_flow() -> None:
     # Without distortion nothing changes (the same object comes back).
     plain = intrinsics_from_camera_info(480, 752, K, [0.0] * 5)
     assert undistort_flow(seen, plain) is seen
+
+
+def test_load_opencv_calibration_yaml(tmp_path: Path) -> None:
+    # The format of OpenCV's calibration sample: cv2.FileStorage with !!opencv-matrix nodes.
+    path = tmp_path / "opencv.yaml"
+    storage = cv2.FileStorage(str(path), cv2.FILE_STORAGE_WRITE)
+    storage.write("image_width", 752)
+    storage.write("image_height", 480)
+    storage.write("camera_matrix", np.array(K, dtype=np.float64).reshape(3, 3))
+    storage.write("distortion_coefficients", np.array(D, dtype=np.float64).reshape(1, -1))
+    storage.release()
+    assert "!!opencv-matrix" in path.read_text(encoding="utf-8")  # OpenCV 4: %YAML:1.0, 5: 1.2
+    assert load_intrinsics_yaml(path) == intrinsics_from_camera_info(480, 752, K, D)
+
+
+def test_load_camera_info_message_yaml(tmp_path: Path) -> None:
+    # `ros2 topic echo --once /camera_info` (lower-case k, d) and ROS 1's K, D.
+    for k_key, d_key in (("k", "d"), ("K", "D")):
+        path = tmp_path / f"info_{k_key}.yaml"
+        path.write_text(
+            f"header: {{frame_id: cam}}\nheight: 480\nwidth: 752\n"
+            f"distortion_model: plumb_bob\n{d_key}: {list(D)}\n{k_key}: {list(K)}\n",
+            encoding="utf-8",
+        )
+        assert load_intrinsics_yaml(path) == intrinsics_from_camera_info(480, 752, K, D)
+
+
+def test_bad_opencv_calibration_yaml_names_the_key(tmp_path: Path) -> None:
+    path = tmp_path / "opencv.yaml"
+    path.write_text("%YAML:1.0\n---\nimage_width: 752\nimage_height: 480\n", encoding="utf-8")
+    with pytest.raises(InputError, match="camera_matrix") as info:
+        load_intrinsics_yaml(path)
+    assert str(path) in str(info.value)

@@ -10,6 +10,11 @@ Writes to ``--out`` (default ``out/flow``):
   and their taus (:func:`taunav.perception.annotate_frame`).
 
 Both files appear whole or not at all.
+
+Perception is configured as in ``taunav run``: ``--config FILE`` and ``--set KEY=VALUE`` take
+every key of the run configuration; the ``perception.*``, ``tau.*`` and ``layout`` keys apply
+here (the others are validated, then reported as not used). ``--camera-info FILE.yaml`` gives
+the principal point (and, with ``--undistort``, the distortion) of a calibrated camera.
 """
 
 from __future__ import annotations
@@ -18,9 +23,10 @@ import contextlib
 import math
 import sys
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
-from taunav.errors import InputError, TaunavError
+from taunav.commands.options import add_config_arguments, overrides_from_args
+from taunav.errors import ConfigError, InputError, TaunavError
 
 if TYPE_CHECKING:
     import argparse
@@ -29,6 +35,8 @@ if TYPE_CHECKING:
     import numpy as np
     import numpy.typing as npt
 
+    from taunav.experiments.episode import RunConfig
+    from taunav.ros.intrinsics import CameraIntrinsics
     from taunav.types import RoiTaus
 
 __all__ = ["CSV_COLUMNS", "add_arguments", "main"]
@@ -73,9 +81,24 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--mode",
         choices=("thesis", "tracked"),
-        default="tracked",
-        help="thesis: re-detect features every frame; tracked (default): keep tracks",
+        default=None,
+        help="thesis: re-detect features every frame; tracked (default): keep tracks "
+        "(the same as --set perception.mode=...)",
     )
+    parser.add_argument(
+        "--camera-info",
+        type=Path,
+        default=None,
+        metavar="FILE.yaml",
+        help="camera calibration (ROS camera_calibration or CameraInfo YAML, or OpenCV "
+        "calibration YAML): principal point and distortion",
+    )
+    parser.add_argument(
+        "--undistort",
+        action="store_true",
+        help="undistort feature positions with the calibration's distortion coefficients",
+    )
+    add_config_arguments(parser)
     parser.add_argument(
         "--image-topic",
         default=None,
@@ -139,6 +162,48 @@ def _format_row(frame: int, stamp_s: float, taus: RoiTaus | None) -> str:
     return ",".join([str(frame), repr(float(stamp_s)), *cells])
 
 
+#: The sections of the run configuration that ``taunav flow`` uses.
+FLOW_SECTIONS = frozenset({"perception", "tau", "layout"})
+
+
+def _perception_overrides(args: argparse.Namespace) -> dict[str, object]:
+    overrides = dict(overrides_from_args(args))
+    if args.mode is not None:
+        given = overrides.get("perception.mode")
+        if given is not None and str(given).lower() != args.mode:
+            msg = f"--mode {args.mode} contradicts perception.mode={given}"
+            raise ConfigError(msg)
+        overrides["perception.mode"] = args.mode
+    return overrides
+
+
+class _Setup(NamedTuple):
+    config: RunConfig
+    principal_point: tuple[float, float] | None
+    intrinsics: CameraIntrinsics | None
+
+
+def _setup(args: argparse.Namespace) -> _Setup:
+    """The configuration, principal point and intrinsics the options ask for."""
+    from taunav.experiments.episode import run_config
+    from taunav.ros.intrinsics import load_intrinsics_yaml
+
+    overrides = _perception_overrides(args)
+    config = run_config(overrides)
+    unused = sorted({k for k in overrides if k.split(".", 1)[0] not in FLOW_SECTIONS})
+    if unused:
+        print(f"taunav flow: note: not used by flow: {', '.join(unused)}", file=sys.stderr)
+    principal_point = _parse_principal_point(args.principal_point)
+    intrinsics = None if args.camera_info is None else load_intrinsics_yaml(args.camera_info)
+    if args.undistort and intrinsics is None:
+        msg = "--undistort needs --camera-info FILE.yaml"
+        raise InputError(msg)
+    if principal_point is not None and intrinsics is not None:
+        msg = "--principal-point and --camera-info both set the principal point: give one"
+        raise InputError(msg)
+    return _Setup(config, principal_point, intrinsics)
+
+
 def main(args: argparse.Namespace) -> int:
     """Run ``taunav flow``; 0 on success, 2 with one line on stderr for bad input."""
     try:
@@ -152,43 +217,44 @@ def main(args: argparse.Namespace) -> int:
         return 2
 
 
-def _run(args: argparse.Namespace) -> int:
-    import cv2  # heavy imports stay out of `taunav --help`
-    import numpy as np
-    from tqdm import tqdm
-
-    from taunav.io.atomic import atomic_path
-    from taunav.io.video import VideoWriter, iter_frames, video_fps
-    from taunav.perception import (
-        FeatureTracker,
-        RoiLayout,
-        TrackerConfig,
-        TrackerMode,
-        annotate_frame,
-        roi_taus_from_flow,
-    )
+def _open_input(
+    args: argparse.Namespace, out: Path
+) -> tuple[Iterator[tuple[npt.NDArray[np.generic], float]], float]:
+    """The frames of INPUT and the annotated video's rate; checks INPUT and ``--out``."""
+    from taunav.io.video import iter_frames, video_fps
 
     source = Path(args.input)
     fps = _parse_fps(args.fps)
-    principal_point = _parse_principal_point(args.principal_point)
-    out = Path(args.out)
     if out.exists() and not out.is_dir():
         msg = f"--out {out}: exists and is not a folder"
         raise InputError(msg)
     if not source.exists():
         msg = f"{source}: no such file or folder"
         raise InputError(msg)
-    bag = is_bag(source)
-    if bag:
+    if is_bag(source):
         # Bags carry their own stamps; the video's rate only paces the annotated MP4.
-        frame_source = _bag_frames(source, args.image_topic)
-        video_rate = fps or _FALLBACK_FPS
-    else:
-        frame_source = iter_frames(source, fps=fps)
-        video_rate = fps or (None if source.is_dir() else video_fps(source)) or _FALLBACK_FPS
+        return _bag_frames(source, args.image_topic), fps or _FALLBACK_FPS
+    video_rate = fps or (None if source.is_dir() else video_fps(source)) or _FALLBACK_FPS
+    return iter_frames(source, fps=fps), video_rate
 
-    tracker = FeatureTracker(config=TrackerConfig(mode=TrackerMode(args.mode)))
-    layout = RoiLayout.reference()
+
+def _run(args: argparse.Namespace) -> int:
+    import cv2  # heavy imports stay out of `taunav --help`
+    import numpy as np
+    from tqdm import tqdm
+
+    from taunav.io.atomic import atomic_path
+    from taunav.io.video import VideoWriter
+    from taunav.perception import FeatureTracker, RoiLayout, annotate_frame, roi_taus_from_flow
+    from taunav.ros.intrinsics import undistort_flow
+
+    setup = _setup(args)
+    config, principal_point, intrinsics = setup.config, setup.principal_point, setup.intrinsics
+    out = Path(args.out)
+    frame_source, video_rate = _open_input(args, out)
+
+    tracker = FeatureTracker(config=config.perception)
+    layout = RoiLayout.preset(config.layout)
     rows = [",".join(CSV_COLUMNS)]
     with contextlib.ExitStack() as stack:
         frames = stack.enter_context(
@@ -205,12 +271,19 @@ def _run(args: argparse.Namespace) -> int:
         for index, (frame, stamp_s) in enumerate(frames):
             field = tracker.update(frame, stamp_s)
             taus = None
+            centre = principal_point
+            if intrinsics is not None:
+                centre = intrinsics.principal_point_px(width=frame.shape[1], height=frame.shape[0])
             if field is not None:
-                taus = roi_taus_from_flow(field, layout=layout, principal_point_px=principal_point)
+                if args.undistort and intrinsics is not None:
+                    field = undistort_flow(field, intrinsics)
+                taus = roi_taus_from_flow(
+                    field, layout=layout, principal_point_px=centre, config=config.tau
+                )
             if index > 0:
                 rows.append(_format_row(index, stamp_s, taus))
             image: npt.NDArray[np.uint8] = annotate_frame(
-                frame, field, taus, layout=layout, principal_point_px=principal_point
+                frame, field, taus, layout=layout, principal_point_px=centre
             )
             if writer is None:
                 height, width = image.shape[:2]

@@ -203,11 +203,74 @@ def _matrix(file: Path, data: dict[str, Any], key: str, *, rows: int | None) -> 
     return numbers
 
 
-def load_intrinsics_yaml(path: str | os.PathLike[str]) -> CameraIntrinsics:
-    """Read a ROS ``camera_calibration`` YAML file (``camera_info_manager`` format).
+def _read_opencv_yaml(file: Path) -> CameraIntrinsics:
+    # OpenCV's FileStorage format (``%YAML:1.0``, ``!!opencv-matrix``), as written by its
+    # calibration sample and by cv2.FileStorage: PyYAML cannot read the tags, OpenCV can.
+    storage = cv2.FileStorage(str(file), cv2.FILE_STORAGE_READ | cv2.FILE_STORAGE_FORMAT_YAML)
+    try:
+        if not storage.isOpened():
+            msg = f"{file}: not a readable OpenCV calibration YAML"
+            raise InputError(msg)
+        sizes = []
+        for key in ("image_width", "image_height"):
+            node = storage.getNode(key)
+            value = node.real() if node.isReal() or node.isInt() else math.nan
+            if not (math.isfinite(value) and value > 0 and value == int(value)):
+                msg = f"{file}: {key}: expected a positive integer"
+                raise InputError(msg)
+            sizes.append(int(value))
+        k = storage.getNode("camera_matrix").mat()
+        if k is None or np.asarray(k).size != 9:
+            msg = f"{file}: camera_matrix: expected a 3x3 !!opencv-matrix"
+            raise InputError(msg)
+        d_node = storage.getNode("distortion_coefficients")
+        d = d_node.mat() if not d_node.empty() else None
+    finally:
+        storage.release()
+    distortion = [] if d is None else np.asarray(d, dtype=np.float64).ravel().tolist()
+    try:
+        return intrinsics_from_camera_info(
+            sizes[1], sizes[0], np.asarray(k, dtype=np.float64).ravel().tolist(), distortion
+        )
+    except InputError as exc:
+        msg = f"{file}: {exc}"
+        raise InputError(msg) from None
 
-    Keys used: ``image_width``, ``image_height``, ``camera_matrix: {rows: 3, cols: 3, data}``
-    and, optionally, ``distortion_coefficients: {rows, cols, data}``.
+
+def _camera_info_fields(file: Path, data: dict[str, Any]) -> CameraIntrinsics:
+    # A sensor_msgs/CameraInfo written as YAML (``rostopic echo`` / ``ros2 topic echo``):
+    # height, width, K (ROS 1) or k (ROS 2), D or d.
+    sizes = []
+    for key in ("width", "height"):
+        value = data.get(key)
+        if isinstance(value, bool) or not isinstance(value, int) or value <= 0:
+            msg = f"{file}: {key}: expected a positive integer, got {value!r}"
+            raise InputError(msg)
+        sizes.append(value)
+    k = data.get("k", data.get("K"))
+    d = data.get("d", data.get("D")) or []
+    if not isinstance(k, list) or not isinstance(d, list):
+        msg = f"{file}: k (K) and d (D): expected lists of numbers"
+        raise InputError(msg)
+    try:
+        return intrinsics_from_camera_info(sizes[1], sizes[0], k, d)
+    except InputError as exc:
+        msg = f"{file}: {exc}"
+        raise InputError(msg) from None
+
+
+def load_intrinsics_yaml(path: str | os.PathLike[str]) -> CameraIntrinsics:
+    """Read camera intrinsics (and distortion) from a calibration YAML file.
+
+    Three formats are recognised:
+
+    - ROS ``camera_calibration`` / ``camera_info_manager`` files: ``image_width``,
+      ``image_height``, ``camera_matrix: {rows: 3, cols: 3, data}`` and, optionally,
+      ``distortion_coefficients: {rows, cols, data}``;
+    - a sensor_msgs/CameraInfo message as YAML (``ros2 topic echo --once``): ``width``,
+      ``height``, ``k`` (ROS 1: ``K``) and ``d`` (``D``);
+    - OpenCV calibration files (``%YAML:1.0`` with ``!!opencv-matrix`` nodes, cv2.FileStorage):
+      ``image_width``, ``image_height``, ``camera_matrix``, ``distortion_coefficients``.
 
     Raises:
         InputError: Naming the file and key, if the file is missing, not YAML, or a key is
@@ -215,16 +278,23 @@ def load_intrinsics_yaml(path: str | os.PathLike[str]) -> CameraIntrinsics:
     """
     file = Path(path)
     try:
-        data = yaml.safe_load(file.read_text(encoding="utf-8"))
-    except OSError as exc:
-        msg = f"{file}: cannot read the camera calibration ({exc.strerror or exc})"
+        text = file.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else exc
+        msg = f"{file}: cannot read the camera calibration ({reason})"
         raise InputError(msg) from None
+    if text.lstrip().startswith("%YAML:") or "!!opencv-matrix" in text:
+        return _read_opencv_yaml(file)
+    try:
+        data = yaml.safe_load(text)
     except yaml.YAMLError as exc:
         msg = f"{file}: not valid YAML ({str(exc).splitlines()[0]})"
         raise InputError(msg) from None
     if not isinstance(data, dict):
         msg = f"{file}: expected a camera calibration mapping, got {type(data).__name__}"
         raise InputError(msg)
+    if "camera_matrix" not in data and any(key in data for key in ("k", "K")):
+        return _camera_info_fields(file, data)
     sizes = []
     for key in ("image_width", "image_height"):
         value = data.get(key)
