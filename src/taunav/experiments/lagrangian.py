@@ -46,11 +46,8 @@ from __future__ import annotations
 import dataclasses
 import io
 import math
-import os
-import tempfile
 from dataclasses import dataclass, field
 from enum import Enum
-from pathlib import Path
 from typing import TYPE_CHECKING, Any, Final
 
 import numpy as np
@@ -58,6 +55,7 @@ import numpy.typing as npt
 
 from taunav.errors import ConfigError
 from taunav.experiments.reproduce import Claim, Study, Verdict
+from taunav.io.atomic import write_bytes_atomic
 from taunav.perception import (
     FeatureTracker,
     RoiLayout,
@@ -71,6 +69,7 @@ from taunav.sim.world import Pose2D, Surface, Texture, TextureKind, Wall, World
 
 if TYPE_CHECKING:
     from collections.abc import Callable, Sequence
+    from pathlib import Path
 
     from taunav.types import FlowField
 
@@ -1075,16 +1074,7 @@ def _figure(ncols: int, *, title: str, caption: str, width_in: float = 5.0) -> A
 def _save(fig: Any, path: Path) -> None:
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=110, metadata={"Software": None})
-    # Written beside the target and moved into place, so a reader never sees half a file.
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(buffer.getvalue())
-        Path(tmp).replace(path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    write_bytes_atomic(path, buffer.getvalue())
 
 
 def _smooth(t_s: FloatArray, values: FloatArray, *, window: int) -> tuple[FloatArray, FloatArray]:

@@ -26,8 +26,6 @@ from __future__ import annotations
 import io
 import itertools
 import math
-import os
-import tempfile
 from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
@@ -36,6 +34,7 @@ from typing import TYPE_CHECKING, Any, Protocol
 import numpy as np
 
 from taunav.errors import ConfigError
+from taunav.io.atomic import write_bytes_atomic
 from taunav.theory import checks
 from taunav.theory.corridor import WallSide, focal_from_image_fraction, tau_right_s
 from taunav.theory.density import (
@@ -240,16 +239,7 @@ class StudyResult:
 
 
 def _write_atomic(path: Path, data: bytes) -> None:
-    # Write beside the target and move into place, so a reader never sees half a file.
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-        Path(tmp).replace(path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    write_bytes_atomic(path, data)
 
 
 def _save_figure(fig: Any, path: Path) -> None:
