@@ -8,10 +8,12 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import pytest
+import yaml
 
 from taunav.cli import COMMANDS, build_parser
 from taunav.config import config_keys
 from taunav.experiments.episode import RunConfig
+from taunav.sim import world as world_module
 
 if TYPE_CHECKING:
     from types import ModuleType
@@ -72,3 +74,26 @@ def test_generated_docs_name_nothing_outside_the_repository(generated: dict[str,
     for name, text in generated.items():
         for needle in ("DESIGN.md", "THESIS-GUIDE", ".." + "/"):
             assert needle not in text, f"{name} names {needle}"
+
+
+def _section(text: str, heading: str) -> str:
+    start = text.index(heading)
+    end = text.find("\n## ", start + len(heading))
+    return text[start : end if end >= 0 else len(text)]
+
+
+def test_worlds_doc_lists_the_loaders_keys_and_its_example_loads() -> None:
+    text = (ROOT / "docs" / "worlds.md").read_text(encoding="utf-8")
+    top = _section(text, "## Top-level keys")
+    documented = {line.split("|")[1].strip().strip("`") for line in top.splitlines()
+                  if line.startswith("| `")}  # fmt: skip
+    assert set(world_module._TOP_KEYS) <= documented
+    textures = _section(text, "## Textures")
+    for kind, keys in world_module._TEXTURE_KEYS.items():
+        assert f"| `{kind.value}` |" in textures
+        for key in keys:
+            assert f"| `{key}` |" in textures, f"texture key {key} is not in docs/worlds.md"
+    example = _section(text, "## A complete example").split("```yaml\n", 1)[1].split("```", 1)[0]
+    world = world_module.world_from_dict(yaml.safe_load(example), source="docs/worlds.md")
+    assert world.goal is not None
+    assert world.centreline is not None
