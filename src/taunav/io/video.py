@@ -8,8 +8,6 @@ OpenCV's own MP4 writer only offers MPEG-4 Part 2 (``mp4v``), which browsers do 
 from __future__ import annotations
 
 import math
-import os
-import tempfile
 from fractions import Fraction
 from pathlib import Path
 from typing import TYPE_CHECKING, Self
@@ -20,9 +18,10 @@ import numpy as np
 import numpy.typing as npt
 
 from taunav.errors import InputError
-from taunav.io.atomic import readable_by_all
+from taunav.io.atomic import new_temp_beside
 
 if TYPE_CHECKING:
+    import os
     from collections.abc import Iterator
     from types import TracebackType
 
@@ -184,13 +183,7 @@ class VideoWriter:
             raise InputError(msg)
         self.path = Path(path)
         self.size_px = (int(width), int(height))
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(
-            prefix=f".{self.path.stem}.", suffix=".mp4", dir=self.path.parent
-        )
-        os.close(fd)
-        readable_by_all(tmp)
-        self._tmp = Path(tmp)
+        self._tmp = new_temp_beside(self.path, suffix=".mp4")
         # Container time base from the rate; 1001 covers the NTSC rates (29.97 = 30000/1001).
         rate = Fraction(fps).limit_denominator(1001)
         try:
@@ -238,16 +231,20 @@ class VideoWriter:
         self.frames_written += 1
 
     def close(self, *, keep: bool = True) -> None:
-        """Finish the file; rename it onto ``path`` if ``keep`` and frames were written."""
+        """Finish the file; rename it onto ``path`` if ``keep`` and frames were written.
+
+        The temporary file is removed in every other case, also when flushing fails.
+        """
         try:
+            try:
+                if keep and self.frames_written > 0:
+                    for packet in self._stream.encode(None):  # flush the delayed frames
+                        self._container.mux(packet)
+            finally:
+                self._container.close()
             if keep and self.frames_written > 0:
-                for packet in self._stream.encode(None):  # flush the encoder's delayed frames
-                    self._container.mux(packet)
+                self._tmp.replace(self.path)
         finally:
-            self._container.close()
-        if keep and self.frames_written > 0:
-            self._tmp.replace(self.path)
-        else:
             self._tmp.unlink(missing_ok=True)
 
     def __enter__(self) -> Self:
