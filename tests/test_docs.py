@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import importlib.util
 import sys
 from pathlib import Path
@@ -12,7 +13,9 @@ import yaml
 
 from taunav.cli import COMMANDS, build_parser
 from taunav.config import config_keys
-from taunav.experiments.episode import RunConfig
+from taunav.experiments.episode import TRAJECTORY_COLUMNS, RunConfig
+from taunav.experiments.metrics import EpisodeMetrics
+from taunav.experiments.suite import WorldSummary
 from taunav.sim import world as world_module
 
 if TYPE_CHECKING:
@@ -97,3 +100,16 @@ def test_worlds_doc_lists_the_loaders_keys_and_its_example_loads() -> None:
     world = world_module.world_from_dict(yaml.safe_load(example), source="docs/worlds.md")
     assert world.goal is not None
     assert world.centreline is not None
+
+
+def test_metrics_doc_lists_every_output_key() -> None:
+    text = (ROOT / "docs" / "metrics.md").read_text(encoding="utf-8")
+    sections = {
+        "## metrics.json": [f.name for f in dataclasses.fields(EpisodeMetrics)],
+        "## trajectory.csv": list(TRAJECTORY_COLUMNS),
+        "## suite.json": [f.name for f in dataclasses.fields(WorldSummary)],
+    }
+    for heading, keys in sections.items():
+        section = _section(text, heading)
+        for key in keys:
+            assert f"| `{key}` |" in section, f"{key} is not in docs/metrics.md {heading}"
