@@ -113,3 +113,19 @@ def test_load_overrides_file(tmp_path) -> None:
         load_overrides_file(path)
     with pytest.raises(ConfigError, match="cannot read"):
         load_overrides_file(tmp_path / "missing.yaml")
+
+
+def test_config_file_refuses_a_duplicate_key(tmp_path) -> None:
+    path = tmp_path / "c.yaml"
+    path.write_text("spa:\n  alpha_s: 0.3\n  beta: 1\n  alpha_s: 0.5\n")
+    with pytest.raises(
+        ConfigError, match=r"c\.yaml:4:3: key 'alpha_s' appears twice \(lines 2 and 4\)"
+    ):
+        load_overrides_file(path)
+
+
+def test_set_values_are_yaml_scalars_or_text() -> None:
+    parsed = parse_set_options(["a=0.5", "b=[1, 2]", "c=corridor", "d=[1, 2", "e="])
+    assert parsed == {"a": 0.5, "b": [1, 2], "c": "corridor", "d": "[1, 2", "e": ""}
+    with pytest.raises(ConfigError, match=r"--set f:1:8: key 'x' appears twice"):
+        parse_set_options(["f={x: 1, x: 2}"])

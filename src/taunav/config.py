@@ -18,9 +18,8 @@ import typing
 from pathlib import Path
 from typing import Any, TypeVar, cast
 
-import yaml
-
 from taunav.errors import ConfigError
+from taunav.yamlio import load_yaml_file, parse_yaml_value
 
 if typing.TYPE_CHECKING:
     import os
@@ -89,7 +88,7 @@ def _coerce_union(key: str, value: Any, target: Any) -> Any:
 def _coerce_tuple(key: str, value: Any, target: Any) -> tuple[Any, ...]:
     args = typing.get_args(target)
     if isinstance(value, str):
-        value = yaml.safe_load(value)
+        value = parse_yaml_value(value, source=key, error=ConfigError)
     if not isinstance(value, (list, tuple)):
         msg = f"{key}: expected a list, got {value!r}"
         raise ConfigError(msg)
@@ -233,10 +232,8 @@ def parse_set_options(options: Iterable[str]) -> dict[str, Any]:
         if not sep or not key.strip():
             msg = f"--set {option!r}: expected KEY=VALUE, e.g. spa.alpha_s=0.4"
             raise ConfigError(msg)
-        try:
-            value = yaml.safe_load(raw) if raw.strip() else ""
-        except yaml.YAMLError:
-            value = raw
+        source = f"--set {key.strip()}"
+        value = parse_yaml_value(raw, source=source, error=ConfigError) if raw.strip() else ""
         result[key.strip()] = value
     return result
 
@@ -248,14 +245,7 @@ def load_overrides_file(path: str | os.PathLike[str]) -> dict[str, Any]:
         ConfigError: If the file is missing, is not YAML, or is not a mapping.
     """
     file = Path(path)
-    try:
-        data = yaml.safe_load(file.read_text(encoding="utf-8"))
-    except OSError as exc:
-        msg = f"{file}: cannot read configuration ({exc.strerror})"
-        raise ConfigError(msg) from exc
-    except yaml.YAMLError as exc:
-        msg = f"{file}: not valid YAML ({exc})"
-        raise ConfigError(msg) from exc
+    data = load_yaml_file(file, error=ConfigError, what="configuration")
     if data is None:
         return {}
     if not isinstance(data, dict):

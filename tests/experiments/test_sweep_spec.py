@@ -127,7 +127,7 @@ def test_spec_files_report_missing_and_broken_files(tmp_path: Path) -> None:
         load_sweep_spec(tmp_path / "nope.yaml")
     broken = tmp_path / "broken.yaml"
     broken.write_text("worlds: [corridor\n")
-    with pytest.raises(ConfigError, match=r"broken\.yaml: line \d+: not valid YAML"):
+    with pytest.raises(ConfigError, match=r"broken\.yaml:\d+:\d+: not valid YAML"):
         load_sweep_spec(broken)
     empty = tmp_path / "empty.yaml"
     empty.write_text("")
@@ -284,3 +284,12 @@ def test_the_example_specs_are_valid() -> None:
     assert dict(density.grid)["world.p"][0] == 0.01
     gains = load_sweep_spec(EXAMPLES / "gains.yaml")
     assert gains.swept_keys() == ("laws.kf", "laws.km")
+
+
+def test_spec_file_refuses_a_duplicate_key(tmp_path: Path) -> None:
+    spec = tmp_path / "spec.yaml"
+    spec.write_text("worlds: [corridor]\nseeds: [1]\ngrid:\n  spa.alpha_s: [0.3]\nseeds: [2]\n")
+    with pytest.raises(
+        ConfigError, match=r"spec\.yaml:5:1: key 'seeds' appears twice \(lines 2 and 5\)"
+    ):
+        load_sweep_spec(spec)

@@ -192,3 +192,12 @@ def test_bad_opencv_calibration_yaml_names_the_key(tmp_path: Path) -> None:
     with pytest.raises(InputError, match="camera_matrix") as info:
         load_intrinsics_yaml(path)
     assert str(path) in str(info.value)
+
+
+def test_calibration_file_refuses_a_duplicate_key(tmp_path: Path) -> None:
+    path = tmp_path / "cam.yaml"
+    path.write_text("image_width: 640\nimage_height: 480\nimage_width: 752\n", encoding="utf-8")
+    with pytest.raises(
+        InputError, match=r"cam\.yaml:3:1: key 'image_width' appears twice \(lines 1 and 3\)"
+    ):
+        load_intrinsics_yaml(path)

@@ -391,10 +391,15 @@ def test_start_clearance_boundary() -> None:
 def test_yaml_problems(tmp_path: Path) -> None:
     path = tmp_path / "bad.yaml"
     path.write_text("name: t\nname: u\n", encoding="utf-8")
-    with pytest.raises(WorldError, match=r"bad.yaml: line 2: .*'name' appears twice"):
+    with pytest.raises(
+        WorldError, match=r"bad\.yaml:2:1: key 'name' appears twice \(lines 1 and 2\)"
+    ):
+        load_world(path)
+    path.write_text("name: t\nstart:\n  x: 0\n  y: 0\n  x: 1\n", encoding="utf-8")
+    with pytest.raises(WorldError, match=r"bad\.yaml:5:3: key 'x' appears twice \(lines 3 and 5\)"):
         load_world(path)
     path.write_text("name: [unclosed\n", encoding="utf-8")
-    with pytest.raises(WorldError, match=r"bad.yaml: line \d+: invalid YAML"):
+    with pytest.raises(WorldError, match=r"bad\.yaml:\d+:\d+: not valid YAML"):
         load_world(path)
     path.write_text("- a\n- b\n", encoding="utf-8")
     with pytest.raises(WorldError, match=r"bad.yaml: expected a mapping"):
@@ -403,7 +408,7 @@ def test_yaml_problems(tmp_path: Path) -> None:
     with pytest.raises(WorldError, match=r"bad.yaml: the file is empty"):
         load_world(path)
     path.write_text("!!python/object/apply:os.system ['true']\n", encoding="utf-8")
-    with pytest.raises(WorldError, match="invalid YAML"):  # the safe loader refuses objects
+    with pytest.raises(WorldError, match="not valid YAML"):  # the safe loader refuses objects
         load_world(path)
 
 

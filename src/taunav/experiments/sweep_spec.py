@@ -54,7 +54,6 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, Final
 
 import numpy as np
-import yaml
 
 from taunav.config import config_keys
 from taunav.errors import ConfigError, TaunavError, WorldError
@@ -68,6 +67,7 @@ from taunav.sim.world import (
     world_from_dict,
     world_to_dict,
 )
+from taunav.yamlio import load_yaml_file
 
 if TYPE_CHECKING:
     import os
@@ -792,18 +792,7 @@ def load_sweep_spec(
         WorldError: If a world cannot be found or built.
     """
     file = Path(path)
-    try:
-        text = file.read_text(encoding="utf-8")
-    except OSError as exc:
-        msg = f"{file}: cannot read the sweep spec ({exc.strerror or exc})"
-        raise ConfigError(msg) from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f"line {mark.line + 1}: " if mark is not None else ""
-        msg = f"{file}: {where}not valid YAML ({getattr(exc, 'problem', None) or exc})"
-        raise ConfigError(msg) from None
+    data = load_yaml_file(file, error=ConfigError, what="sweep spec")
     if data is None:
         msg = f"{file}: the file is empty; expected a mapping with worlds, seeds and grid"
         raise ConfigError(msg)

@@ -20,10 +20,10 @@ from typing import TYPE_CHECKING, Any, Final
 
 import cv2
 import numpy as np
-import yaml
 
 from taunav.errors import InputError
 from taunav.types import FlowField
+from taunav.yamlio import load_yaml_text
 
 if TYPE_CHECKING:
     import os
@@ -285,11 +285,7 @@ def load_intrinsics_yaml(path: str | os.PathLike[str]) -> CameraIntrinsics:
         raise InputError(msg) from None
     if text.lstrip().startswith("%YAML:") or "!!opencv-matrix" in text:
         return _read_opencv_yaml(file)
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        msg = f"{file}: not valid YAML ({str(exc).splitlines()[0]})"
-        raise InputError(msg) from None
+    data = load_yaml_text(text, source=str(file), error=InputError)
     if not isinstance(data, dict):
         msg = f"{file}: expected a camera calibration mapping, got {type(data).__name__}"
         raise InputError(msg)

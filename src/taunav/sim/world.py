@@ -22,9 +22,9 @@ from typing import TYPE_CHECKING, Any, Final
 
 import numpy as np
 import numpy.typing as npt
-import yaml
 
 from taunav.errors import WorldError
+from taunav.yamlio import load_yaml_text
 
 if TYPE_CHECKING:
     from collections.abc import Iterable, Mapping, Sequence
@@ -859,28 +859,6 @@ def world_to_dict(world: World) -> dict[str, Any]:
     return data
 
 
-class _UniqueKeyLoader(yaml.SafeLoader):
-    """Safe loader that rejects a key given twice in one mapping (YAML keeps the last silently)."""
-
-
-def _construct_unique_mapping(loader: _UniqueKeyLoader, node: yaml.MappingNode) -> dict[Any, Any]:
-    keys: set[Any] = set()
-    for key_node, _ in node.value:
-        key = loader.construct_object(key_node)
-        if key in keys:
-            mark = key_node.start_mark
-            msg = f"line {mark.line + 1}: key {key!r} appears twice"
-            raise yaml.constructor.ConstructorError(None, None, msg, mark)
-        keys.add(key)
-    return loader.construct_mapping(node)
-
-
-_UniqueKeyLoader.add_constructor(
-    yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG,
-    _construct_unique_mapping,
-)
-
-
 def _worlds_dir() -> Any:
     return resources.files("taunav").joinpath("sim", "worlds")
 
@@ -892,17 +870,6 @@ def bundled_world_ids() -> tuple[str, ...]:
         return ()
     names: Iterable[str] = (entry.name for entry in folder.iterdir())
     return tuple(sorted(name[: -len(".yaml")] for name in names if name.endswith(".yaml")))
-
-
-def _parse_yaml(text: str, source: str) -> Any:
-    try:
-        return yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 (a SafeLoader subclass)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f"line {mark.line + 1}: " if mark is not None else ""
-        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        msg = f"{source}: {where}invalid YAML: {problem}"
-        raise WorldError(msg) from None
 
 
 def load_world(world: str | os.PathLike[str]) -> World:
@@ -924,7 +891,9 @@ def load_world(world: str | os.PathLike[str]) -> World:
         entry = _worlds_dir().joinpath(source)
         with resources.as_file(entry) as file_path:
             return world_from_dict(
-                _parse_yaml(file_path.read_text(encoding="utf-8"), source),
+                load_yaml_text(
+                    file_path.read_text(encoding="utf-8"), source=source, error=WorldError
+                ),
                 source=source,
                 base_dir=file_path.parent,
             )
@@ -943,7 +912,7 @@ def load_world(world: str | os.PathLike[str]) -> World:
     except (OSError, UnicodeDecodeError) as exc:
         msg = f"{text_path}: cannot read the world file ({exc})"
         raise WorldError(msg) from None
-    data = _parse_yaml(text, text_path)
+    data = load_yaml_text(text, source=text_path, error=WorldError)
     if data is None:
         msg = f"{text_path}: the file is empty; expected a world mapping"
         raise WorldError(msg)
