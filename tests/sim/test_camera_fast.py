@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from taunav.sim import render as rc
+from taunav.sim import raycast as rc
 from taunav.sim.camera import CameraConfig, MipFilter, Renderer, RenderOptions
 from taunav.sim.world import Pose2D, load_world
 

@@ -27,9 +27,10 @@ import numpy as np
 import numpy.typing as npt
 
 from taunav.errors import ConfigError, InputError
-from taunav.sim import render as _rc
+from taunav.sim import raycast as _rc
+from taunav.sim.raycast import Layer, compile_scene
 from taunav.sim.texture import MipChain, TextureAtlas, mip_chain, surface_texels, texture_rng
-from taunav.sim.world import Pose2D, Surface, Texture, TextureKind, World, box_corners
+from taunav.sim.world import Pose2D, Surface, Texture, TextureKind, World
 
 __all__ = [
     "CEILING_ID",
@@ -391,199 +392,6 @@ class RenderOptions:
 
 
 @dataclass(frozen=True)
-class _Scene:
-    """Vertical surfaces of a world as flat arrays: K candidates = S segments, then P circles."""
-
-    seg_p0: FloatArray  # (S, 2)
-    seg_edge: FloatArray  # (S, 2)
-    seg_unit: FloatArray  # (S, 2)
-    seg_normal: FloatArray  # (S, 2) unit normal, left of the edge
-    seg_u0: FloatArray  # (S,) u at the segment's start along its surface
-    circ_centre: FloatArray  # (P, 2)
-    circ_radius: FloatArray  # (P,)
-    surface_id: IndexArray  # (K,) id of the surface each candidate belongs to
-    height_m: FloatArray  # (K,) top of the surface
-    visible_height_m: FloatArray  # (K,) top, cut at the ceiling
-    ceiling_m: float  # inf without a ceiling
-
-    @property
-    def n_segments(self) -> int:
-        return int(self.seg_p0.shape[0])
-
-    def depths(self, origin: FloatArray, dirs: FloatArray) -> FloatArray:
-        """(N, K) depth of every candidate along every ray (inf = miss)."""
-        parts = []
-        if self.n_segments:
-            parts.append(_rc.intersect_segments(origin, dirs, self.seg_p0, self.seg_edge))
-        if self.circ_radius.size:
-            parts.append(_rc.intersect_circles(origin, dirs, self.circ_centre, self.circ_radius))
-        if not parts:
-            return np.full((dirs.shape[0], 0), np.inf)
-        return parts[0] if len(parts) == 1 else np.hstack(parts)
-
-    def paired_depths(
-        self, origin: FloatArray, dirs: FloatArray, candidate: IndexArray
-    ) -> FloatArray:
-        """(N,) depth of ray i along candidate i only (inf = miss or candidate < 0)."""
-        return self.pairing(candidate).depths(origin, dirs)
-
-    def pairing(self, candidate: IndexArray, rays: int | None = None) -> _Pairing:
-        """Casts of ray ``i % rays`` against candidate i (< 0 = none), gathered once.
-
-        ``rays`` None = one ray per candidate; fewer rays than candidates cast each ray
-        against several candidates (e.g. the two sides of a silhouette edge).
-        """
-        count = candidate.shape[0]
-        n_rays = count if rays is None else rays
-        seg_at = np.flatnonzero((candidate >= 0) & (candidate < self.n_segments))
-        circ_at = np.flatnonzero(candidate >= self.n_segments)
-        k_seg = candidate[seg_at]
-        k_circ = candidate[circ_at] - self.n_segments
-        return _Pairing(
-            count=count,
-            seg_at=seg_at,
-            seg_ray=seg_at % n_rays if n_rays != count else seg_at,
-            seg_p0=self.seg_p0[k_seg],
-            seg_edge=self.seg_edge[k_seg],
-            circ_at=circ_at,
-            circ_ray=circ_at % n_rays if n_rays != count else circ_at,
-            circ_centre=self.circ_centre[k_circ],
-            circ_radius=self.circ_radius[k_circ],
-        )
-
-    def hit_frames(
-        self, origin: FloatArray, dirs: FloatArray, candidate: IndexArray, depth: FloatArray
-    ) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """u, normal and tangent where each ray meets its ``candidate`` at ``depth`` (finite)."""
-        points = origin[None, :] + depth[:, None] * dirs
-        on_segment = candidate < self.n_segments
-        if on_segment.all():  # no masks needed: the same values as below
-            k = candidate
-            u = self.seg_u0[k] + _rc.dot_rows(points - self.seg_p0[k], self.seg_unit[k])
-            return u, self.seg_normal[k], self.seg_unit[k]
-        u = np.zeros(len(candidate))
-        normal = np.zeros((len(candidate), 2))
-        tangent = np.zeros((len(candidate), 2))
-        if np.any(on_segment):
-            k = candidate[on_segment]
-            u[on_segment], normal[on_segment], tangent[on_segment] = _rc.segment_hits(
-                points[on_segment], self.seg_p0[k], self.seg_unit[k], self.seg_u0[k]
-            )
-        on_circle = ~on_segment
-        if np.any(on_circle):
-            k = candidate[on_circle] - self.n_segments
-            u[on_circle], normal[on_circle], tangent[on_circle] = _rc.circle_hits(
-                points[on_circle], self.circ_centre[k], self.circ_radius[k]
-            )
-        return u, normal, tangent
-
-
-@dataclass(frozen=True)
-class _Pairing:
-    """Index work of paired casts (:meth:`_Scene.pairing`), done once for many ray sets."""
-
-    count: int
-    seg_at: IndexArray  # candidates on segments
-    seg_ray: IndexArray  # the ray each of them is cast along
-    seg_p0: FloatArray
-    seg_edge: FloatArray
-    circ_at: IndexArray
-    circ_ray: IndexArray
-    circ_centre: FloatArray
-    circ_radius: FloatArray
-
-    def depths(self, origin: FloatArray, dirs: FloatArray) -> FloatArray:
-        """(count,) depth of each paired cast (inf = miss or no candidate)."""
-        depth = np.full(self.count, np.inf)
-        if self.seg_at.size:
-            depth[self.seg_at] = _rc.intersect_segments_paired(
-                origin, dirs[self.seg_ray], self.seg_p0, self.seg_edge
-            )
-        if self.circ_at.size:
-            depth[self.circ_at] = _rc.intersect_circles_paired(
-                origin, dirs[self.circ_ray], self.circ_centre, self.circ_radius
-            )
-        return depth
-
-
-@dataclass(frozen=True)
-class _SurfaceLayout:
-    """How one vertical surface's texture is laid out: u extent, height, closed or open."""
-
-    texture: Texture
-    extent_u_m: float
-    height_m: float
-    closed: bool
-
-
-def _compile_scene(world: World) -> tuple[_Scene, list[_SurfaceLayout], tuple[str, ...]]:
-    """Flatten a world's vertical surfaces (ids: walls, then boxes, then pillars)."""
-    p0: list[FloatArray] = []
-    p1: list[FloatArray] = []
-    u0: list[FloatArray] = []
-    seg_owner: list[int] = []
-    layouts: list[_SurfaceLayout] = []
-    names: list[str] = []
-    # Each wall is its polyline; each box its rectangle, closed back to its first corner.
-    outlines = [
-        (f"walls[{i}]", np.asarray(wall.points), wall.texture, wall.height_m, wall.closed)
-        for i, wall in enumerate(world.walls)
-    ] + [
-        (f"boxes[{i}]", np.vstack([corners, corners[:1]]), box.texture, box.height_m, True)
-        for i, box in enumerate(world.boxes)
-        for corners in (box_corners(box),)
-    ]
-    for name, points, texture, height_m, closed in outlines:
-        lengths = np.hypot(*np.diff(points, axis=0).T)
-        p0.append(points[:-1])
-        p1.append(points[1:])
-        u0.append(np.concatenate([[0.0], np.cumsum(lengths)[:-1]]))
-        seg_owner += [len(names)] * len(lengths)
-        layouts.append(_SurfaceLayout(texture, float(lengths.sum()), height_m, closed))
-        names.append(name)
-    circ_owner: list[int] = []
-    for index, pillar in enumerate(world.pillars):
-        circ_owner.append(len(names))
-        circumference = 2.0 * math.pi * pillar.radius_m
-        layouts.append(_SurfaceLayout(pillar.texture, circumference, pillar.height_m, closed=True))
-        names.append(f"pillars[{index}]")
-    heights = np.array([layout.height_m for layout in layouts], dtype=np.float64)
-    seg_p0 = np.vstack(p0) if p0 else np.zeros((0, 2))
-    seg_edge = (np.vstack(p1) if p1 else np.zeros((0, 2))) - seg_p0
-    seg_len = np.hypot(seg_edge[:, 0], seg_edge[:, 1])
-    seg_unit = seg_edge / np.where(seg_len > 0, seg_len, 1.0)[:, None]
-    owners = np.array(seg_owner + circ_owner, dtype=np.intp)
-    ceiling_m = world.ceiling.height_m if world.ceiling is not None else math.inf
-    scene = _Scene(
-        seg_p0=seg_p0,
-        seg_edge=seg_edge,
-        seg_unit=seg_unit,
-        seg_normal=np.stack([-seg_unit[:, 1], seg_unit[:, 0]], axis=1),
-        seg_u0=np.concatenate(u0) if u0 else np.zeros(0),
-        circ_centre=np.array([p.center for p in world.pillars], dtype=np.float64).reshape(-1, 2),
-        circ_radius=np.array([p.radius_m for p in world.pillars], dtype=np.float64),
-        surface_id=owners,
-        height_m=heights[owners],
-        visible_height_m=np.minimum(heights[owners], ceiling_m),
-        ceiling_m=ceiling_m,
-    )
-    return scene, layouts, tuple(names)
-
-
-@dataclass(frozen=True)
-class _Layer:
-    """One visible surface per image column (N columns); a frame's layers go nearest first."""
-
-    valid: npt.NDArray[np.bool_]  # (N,) whether the layer exists in the column
-    depth_m: FloatArray  # (N,) inf where invalid
-    safe_depth_m: FloatArray  # (N,) 1 where invalid
-    candidate: IndexArray  # (N,) index into the scene's candidates
-    surface_id: IndexArray  # (N,)
-    top_row: FloatArray  # (N,) image row of the surface's top edge, +inf where invalid
-    bottom_row: FloatArray  # (N,) row of its foot on the floor, -inf where invalid
-
-
-@dataclass(frozen=True)
 class _Fetch:
     """One texture fetch per column: atlas x, and atlas y = a + b * row; blend weight."""
 
@@ -637,7 +445,7 @@ class GroundTruth:
     pose: Pose2D
     camera: CameraConfig
     _renderer: Renderer = field(repr=False, compare=False)
-    _layers: tuple[_Layer, ...] = field(repr=False, compare=False)
+    _layers: tuple[Layer, ...] = field(repr=False, compare=False)
 
     @cached_property
     def _maps(self) -> tuple[FloatArray, IndexArray]:
@@ -738,7 +546,7 @@ class Renderer:
         self.world = world
         self.camera = camera
         self.options = RenderOptions() if options is None else options
-        self._scene, layouts, names = _compile_scene(world)
+        self._scene, layouts, names = compile_scene(world)
         #: Name of each surface id >= 0, e.g. "walls[0]".
         self.surface_names: tuple[str, ...] = names
         images = [
@@ -915,7 +723,7 @@ class Renderer:
 
     # ------------------------------------------------------------------- walls
 
-    def _layers(self, pose: Pose2D) -> tuple[FloatArray, FloatArray, list[_Layer]]:
+    def _layers(self, pose: Pose2D) -> tuple[FloatArray, FloatArray, list[Layer]]:
         """Ray origin, column ray directions and the visible layers of every column."""
         camera = self.camera
         origin = np.array([pose.x_m, pose.y_m])
@@ -935,7 +743,7 @@ class Renderer:
             safe = np.where(valid, best, 1.0)
             top = cy - (self._scene.visible_height_m[candidate] - mount) * fy / safe
             layers.append(
-                _Layer(
+                Layer(
                     valid=valid,
                     depth_m=np.where(valid, best, np.inf),
                     safe_depth_m=safe,
@@ -948,7 +756,7 @@ class Renderer:
         return origin, dirs, layers
 
     def _fetches(
-        self, pose: Pose2D, origin: FloatArray, dirs: FloatArray, layer: _Layer
+        self, pose: Pose2D, origin: FloatArray, dirs: FloatArray, layer: Layer
     ) -> list[_Fetch]:
         """Texture fetches of a layer: mip levels from each column's texel footprint."""
         camera = self.camera
@@ -1114,7 +922,7 @@ class Renderer:
         return image
 
     def _draw_layer(
-        self, out: UInt8Image, pose: Pose2D, origin: FloatArray, dirs: FloatArray, layer: _Layer
+        self, out: UInt8Image, pose: Pose2D, origin: FloatArray, dirs: FloatArray, layer: Layer
     ) -> None:
         height = out.shape[0]
         valid = layer.valid
@@ -1168,7 +976,7 @@ class Renderer:
         for r, col, cover, behind in edges:
             band[r, col] = np.rint(cover * image[r, col] + (1.0 - cover) * behind).astype(np.uint8)
 
-    def _draw_silhouettes(self, out: UInt8Image, pose: Pose2D, nearest: _Layer) -> None:
+    def _draw_silhouettes(self, out: UInt8Image, pose: Pose2D, nearest: Layer) -> None:
         """Blend the pixel columns that a vertical silhouette edge crosses, by coverage.
 
         Between two neighbouring columns whose nearest surface differs, the edge x_e is found

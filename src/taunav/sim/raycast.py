@@ -1,4 +1,4 @@
-"""Numeric kernels of the 2.5D ray caster behind :class:`taunav.sim.camera.Renderer`.
+"""The 2.5D ray caster: a world's vertical surfaces as flat arrays and the kernels that cast them.
 
 Plan-view geometry only, vectorised over many rays at once. A ray leaves the camera at
 ``origin`` along ``d = f + a l`` where f is the unit heading, l the unit left vector and
@@ -6,19 +6,32 @@ Plan-view geometry only, vectorised over many rays at once. A ray leaves the cam
 parameter t of a hit *is* its depth along the optical axis (the quantity a pinhole camera's
 depth map holds), so no cosine correction is ever needed.
 
-The functions take plain arrays (metres, radians) and return plain arrays; they hold no state.
+The kernels take plain arrays (metres, radians) and return plain arrays; they hold no state.
+:func:`compile_scene` flattens a world's walls, boxes and pillars into a :class:`Scene` of
+segments and circles that casts every ray against every candidate (or ray i against candidate
+i, :meth:`Scene.pairing`); a :class:`Layer` is one surface seen per image column, the unit the
+renderer draws and its ground truth reads.
 """
 
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass
 from typing import Final
 
 import numpy as np
 import numpy.typing as npt
 
+from taunav.sim.world import Texture, World, box_corners
+
 __all__ = [
     "MIN_DEPTH_M",
+    "Layer",
+    "Pairing",
+    "Scene",
+    "SurfaceLayout",
     "circle_hits",
+    "compile_scene",
     "dot_rows",
     "intersect_circles",
     "intersect_circles_paired",
@@ -284,3 +297,197 @@ def u_footprint_m(
     dp_y = dt_da * d_y + depth * left[1]
     along = tangent[:, 0] * dp_x + tangent[:, 1] * dp_y
     return np.asarray(np.abs(along) / fx_px, dtype=np.float64)
+
+
+@dataclass(frozen=True)
+class Scene:
+    """Vertical surfaces of a world as flat arrays: K candidates = S segments, then P circles."""
+
+    seg_p0: FloatArray  # (S, 2)
+    seg_edge: FloatArray  # (S, 2)
+    seg_unit: FloatArray  # (S, 2)
+    seg_normal: FloatArray  # (S, 2) unit normal, left of the edge
+    seg_u0: FloatArray  # (S,) u at the segment's start along its surface
+    circ_centre: FloatArray  # (P, 2)
+    circ_radius: FloatArray  # (P,)
+    surface_id: IndexArray  # (K,) id of the surface each candidate belongs to
+    height_m: FloatArray  # (K,) top of the surface
+    visible_height_m: FloatArray  # (K,) top, cut at the ceiling
+    ceiling_m: float  # inf without a ceiling
+
+    @property
+    def n_segments(self) -> int:
+        """S, the number of segment candidates (circles follow them)."""
+        return int(self.seg_p0.shape[0])
+
+    def depths(self, origin: FloatArray, dirs: FloatArray) -> FloatArray:
+        """(N, K) depth of every candidate along every ray (inf = miss)."""
+        parts = []
+        if self.n_segments:
+            parts.append(intersect_segments(origin, dirs, self.seg_p0, self.seg_edge))
+        if self.circ_radius.size:
+            parts.append(intersect_circles(origin, dirs, self.circ_centre, self.circ_radius))
+        if not parts:
+            return np.full((dirs.shape[0], 0), np.inf)
+        return parts[0] if len(parts) == 1 else np.hstack(parts)
+
+    def paired_depths(
+        self, origin: FloatArray, dirs: FloatArray, candidate: IndexArray
+    ) -> FloatArray:
+        """(N,) depth of ray i along candidate i only (inf = miss or candidate < 0)."""
+        return self.pairing(candidate).depths(origin, dirs)
+
+    def pairing(self, candidate: IndexArray, rays: int | None = None) -> Pairing:
+        """Casts of ray ``i % rays`` against candidate i (< 0 = none), gathered once.
+
+        ``rays`` None = one ray per candidate; fewer rays than candidates cast each ray
+        against several candidates (e.g. the two sides of a silhouette edge).
+        """
+        count = candidate.shape[0]
+        n_rays = count if rays is None else rays
+        seg_at = np.flatnonzero((candidate >= 0) & (candidate < self.n_segments))
+        circ_at = np.flatnonzero(candidate >= self.n_segments)
+        k_seg = candidate[seg_at]
+        k_circ = candidate[circ_at] - self.n_segments
+        return Pairing(
+            count=count,
+            seg_at=seg_at,
+            seg_ray=seg_at % n_rays if n_rays != count else seg_at,
+            seg_p0=self.seg_p0[k_seg],
+            seg_edge=self.seg_edge[k_seg],
+            circ_at=circ_at,
+            circ_ray=circ_at % n_rays if n_rays != count else circ_at,
+            circ_centre=self.circ_centre[k_circ],
+            circ_radius=self.circ_radius[k_circ],
+        )
+
+    def hit_frames(
+        self, origin: FloatArray, dirs: FloatArray, candidate: IndexArray, depth: FloatArray
+    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """u, normal and tangent where each ray meets its ``candidate`` at ``depth`` (finite)."""
+        points = origin[None, :] + depth[:, None] * dirs
+        on_segment = candidate < self.n_segments
+        if on_segment.all():  # no masks needed: the same values as below
+            k = candidate
+            u = self.seg_u0[k] + dot_rows(points - self.seg_p0[k], self.seg_unit[k])
+            return u, self.seg_normal[k], self.seg_unit[k]
+        u = np.zeros(len(candidate))
+        normal = np.zeros((len(candidate), 2))
+        tangent = np.zeros((len(candidate), 2))
+        if np.any(on_segment):
+            k = candidate[on_segment]
+            u[on_segment], normal[on_segment], tangent[on_segment] = segment_hits(
+                points[on_segment], self.seg_p0[k], self.seg_unit[k], self.seg_u0[k]
+            )
+        on_circle = ~on_segment
+        if np.any(on_circle):
+            k = candidate[on_circle] - self.n_segments
+            u[on_circle], normal[on_circle], tangent[on_circle] = circle_hits(
+                points[on_circle], self.circ_centre[k], self.circ_radius[k]
+            )
+        return u, normal, tangent
+
+
+@dataclass(frozen=True)
+class Pairing:
+    """Index work of paired casts (:meth:`Scene.pairing`), done once for many ray sets."""
+
+    count: int
+    seg_at: IndexArray  # candidates on segments
+    seg_ray: IndexArray  # the ray each of them is cast along
+    seg_p0: FloatArray
+    seg_edge: FloatArray
+    circ_at: IndexArray
+    circ_ray: IndexArray
+    circ_centre: FloatArray
+    circ_radius: FloatArray
+
+    def depths(self, origin: FloatArray, dirs: FloatArray) -> FloatArray:
+        """(count,) depth of each paired cast (inf = miss or no candidate)."""
+        depth = np.full(self.count, np.inf)
+        if self.seg_at.size:
+            depth[self.seg_at] = intersect_segments_paired(
+                origin, dirs[self.seg_ray], self.seg_p0, self.seg_edge
+            )
+        if self.circ_at.size:
+            depth[self.circ_at] = intersect_circles_paired(
+                origin, dirs[self.circ_ray], self.circ_centre, self.circ_radius
+            )
+        return depth
+
+
+@dataclass(frozen=True)
+class SurfaceLayout:
+    """How one vertical surface's texture is laid out: u extent, height, closed or open."""
+
+    texture: Texture
+    extent_u_m: float
+    height_m: float
+    closed: bool
+
+
+def compile_scene(world: World) -> tuple[Scene, list[SurfaceLayout], tuple[str, ...]]:
+    """Flatten a world's vertical surfaces (ids: walls, then boxes, then pillars)."""
+    p0: list[FloatArray] = []
+    p1: list[FloatArray] = []
+    u0: list[FloatArray] = []
+    seg_owner: list[int] = []
+    layouts: list[SurfaceLayout] = []
+    names: list[str] = []
+    # Each wall is its polyline; each box its rectangle, closed back to its first corner.
+    outlines = [
+        (f"walls[{i}]", np.asarray(wall.points), wall.texture, wall.height_m, wall.closed)
+        for i, wall in enumerate(world.walls)
+    ] + [
+        (f"boxes[{i}]", np.vstack([corners, corners[:1]]), box.texture, box.height_m, True)
+        for i, box in enumerate(world.boxes)
+        for corners in (box_corners(box),)
+    ]
+    for name, points, texture, height_m, closed in outlines:
+        lengths = np.hypot(*np.diff(points, axis=0).T)
+        p0.append(points[:-1])
+        p1.append(points[1:])
+        u0.append(np.concatenate([[0.0], np.cumsum(lengths)[:-1]]))
+        seg_owner += [len(names)] * len(lengths)
+        layouts.append(SurfaceLayout(texture, float(lengths.sum()), height_m, closed))
+        names.append(name)
+    circ_owner: list[int] = []
+    for index, pillar in enumerate(world.pillars):
+        circ_owner.append(len(names))
+        circumference = 2.0 * math.pi * pillar.radius_m
+        layouts.append(SurfaceLayout(pillar.texture, circumference, pillar.height_m, closed=True))
+        names.append(f"pillars[{index}]")
+    heights = np.array([layout.height_m for layout in layouts], dtype=np.float64)
+    seg_p0 = np.vstack(p0) if p0 else np.zeros((0, 2))
+    seg_edge = (np.vstack(p1) if p1 else np.zeros((0, 2))) - seg_p0
+    seg_len = np.hypot(seg_edge[:, 0], seg_edge[:, 1])
+    seg_unit = seg_edge / np.where(seg_len > 0, seg_len, 1.0)[:, None]
+    owners = np.array(seg_owner + circ_owner, dtype=np.intp)
+    ceiling_m = world.ceiling.height_m if world.ceiling is not None else math.inf
+    scene = Scene(
+        seg_p0=seg_p0,
+        seg_edge=seg_edge,
+        seg_unit=seg_unit,
+        seg_normal=np.stack([-seg_unit[:, 1], seg_unit[:, 0]], axis=1),
+        seg_u0=np.concatenate(u0) if u0 else np.zeros(0),
+        circ_centre=np.array([p.center for p in world.pillars], dtype=np.float64).reshape(-1, 2),
+        circ_radius=np.array([p.radius_m for p in world.pillars], dtype=np.float64),
+        surface_id=owners,
+        height_m=heights[owners],
+        visible_height_m=np.minimum(heights[owners], ceiling_m),
+        ceiling_m=ceiling_m,
+    )
+    return scene, layouts, tuple(names)
+
+
+@dataclass(frozen=True)
+class Layer:
+    """One visible surface per image column (N columns); a frame's layers go nearest first."""
+
+    valid: npt.NDArray[np.bool_]  # (N,) whether the layer exists in the column
+    depth_m: FloatArray  # (N,) inf where invalid
+    safe_depth_m: FloatArray  # (N,) 1 where invalid
+    candidate: IndexArray  # (N,) index into the scene's candidates
+    surface_id: IndexArray  # (N,)
+    top_row: FloatArray  # (N,) image row of the surface's top edge, +inf where invalid
+    bottom_row: FloatArray  # (N,) row of its foot on the floor, -inf where invalid
