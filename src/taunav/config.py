@@ -10,7 +10,6 @@ dataclass from a mapping); an unknown key is a :class:`~taunav.errors.ConfigErro
 from __future__ import annotations
 
 import dataclasses
-import difflib
 import enum
 import math
 import types
@@ -18,7 +17,7 @@ import typing
 from pathlib import Path
 from typing import Any, TypeVar, cast
 
-from taunav.errors import ConfigError
+from taunav.errors import ConfigError, did_you_mean
 from taunav.yamlio import load_yaml_file, parse_yaml_value
 
 if typing.TYPE_CHECKING:
@@ -63,11 +62,6 @@ def config_keys(config: object, *, prefix: str = "") -> list[str]:
         else:
             keys.append(key)
     return sorted(keys)
-
-
-def _suggest(name: str, options: Iterable[str]) -> str:
-    close = difflib.get_close_matches(name, list(options), n=1, cutoff=0.6)
-    return f"; did you mean '{close[0]}'?" if close else ""
 
 
 def _coerce_union(key: str, value: Any, target: Any) -> Any:
@@ -183,7 +177,7 @@ def _apply(obj: T, tree: Mapping[str, Any], prefix: str) -> T:
         key = f"{prefix}{name}"
         if name not in fields:
             options = [f"{prefix}{f}" for f in fields]
-            msg = f"unknown configuration key '{key}'{_suggest(key, options)}"
+            msg = f"unknown configuration key '{key}'{did_you_mean(key, options)}"
             raise ConfigError(msg)
         current = getattr(obj, name)
         if dataclasses.is_dataclass(current) and not isinstance(current, type):

@@ -579,7 +579,7 @@ def test_private_parameters_defaults_remaps_and_a_refused_value(
     assert bad_value.popen.wait(timeout=30) == 2
     assert typo.popen.wait(timeout=30) == 2
     assert "parameter ~spa/alpha_s = -1.0 refused" in bad_value.log()
-    assert "unknown parameter ~spa/alpa_s; did you mean ~spa/alpha_s?" in typo.log()
+    assert "unknown parameter ~spa/alpa_s; did you mean '~spa/alpha_s'?" in typo.log()
     assert "Traceback" not in bad_value.log() + typo.log()
 
 

@@ -43,7 +43,6 @@ its normalised form and the content of every world it names (:meth:`SweepSpec.sp
 
 from __future__ import annotations
 
-import difflib
 import enum
 import hashlib
 import itertools
@@ -56,7 +55,7 @@ from typing import TYPE_CHECKING, Any, Final
 import numpy as np
 
 from taunav.config import config_keys
-from taunav.errors import ConfigError, TaunavError, WorldError
+from taunav.errors import ConfigError, TaunavError, WorldError, did_you_mean
 from taunav.experiments.episode import RunConfig, run_config
 from taunav.experiments.families import WorldFamily, family_parameters, family_world
 from taunav.sim.world import (
@@ -109,8 +108,7 @@ class Distribution(enum.Enum):
 
 
 def _suggest(name: str, options: Sequence[str]) -> str:
-    close = difflib.get_close_matches(name, list(options), n=1, cutoff=0.6)
-    return f"; did you mean {close[0]!r}?" if close else f"; expected one of {', '.join(options)}"
+    return did_you_mean(name, options) or f"; expected one of {', '.join(options)}"
 
 
 def _json_value(value: Any) -> Any:

@@ -17,7 +17,6 @@ Regions may overlap; a feature then counts in every region that holds it.
 
 from __future__ import annotations
 
-import difflib
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -27,7 +26,7 @@ from typing import Any, Final
 import numpy as np
 import numpy.typing as npt
 
-from taunav.errors import ConfigError, InputError
+from taunav.errors import ConfigError, InputError, did_you_mean
 from taunav.perception.tau import FeaturePosition
 from taunav.types import REGION_NAMES, FloatArray, RoiTaus
 
@@ -279,8 +278,7 @@ def _edges_from_spec(spec: object, *, where: str) -> tuple[float, float, float, 
     if isinstance(spec, Mapping):
         unknown = [k for k in spec if k not in _EDGE_KEYS]
         if unknown:
-            close = difflib.get_close_matches(str(unknown[0]), _EDGE_KEYS, n=1, cutoff=0.5)
-            hint = f"; did you mean '{close[0]}'?" if close else ""
+            hint = did_you_mean(unknown[0], _EDGE_KEYS)
             msg = f"{where}: unknown key '{unknown[0]}' (expected x0, y0, x1, y1){hint}"
             raise ConfigError(msg)
         missing = [k for k in _EDGE_KEYS if k not in spec]

@@ -16,7 +16,6 @@ the mode's default" (ROS 2: a parameter declared with a type and no value).
 from __future__ import annotations
 
 import dataclasses
-import difflib
 import enum
 import inspect
 import re
@@ -27,7 +26,7 @@ from types import MappingProxyType
 from typing import TYPE_CHECKING, Any, Final, Protocol
 
 from taunav.config import apply_overrides, config_keys
-from taunav.errors import ConfigError
+from taunav.errors import ConfigError, did_you_mean
 from taunav.experiments.episode import RunConfig
 
 if TYPE_CHECKING:
@@ -302,9 +301,7 @@ def apply_parameters(core: CoreT, values: Mapping[str, Any]) -> CoreT:
     node_changes: dict[str, Any] = {}
     for name, value in values.items():
         if name not in specs:
-            close = difflib.get_close_matches(str(name), list(specs), n=1, cutoff=0.6)
-            hint = f"; did you mean '{close[0]}'?" if close else ""
-            msg = f"unknown parameter '{name}' of node {core.node_name}{hint}"
+            msg = f"unknown parameter '{name}' of node {core.node_name}{did_you_mean(name, specs)}"
             raise ConfigError(msg)
         spec = specs[name]
         if spec.choices and value is not None:

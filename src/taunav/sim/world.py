@@ -11,7 +11,6 @@ or from a mapping (:func:`world_from_dict`). Both validate everything and raise
 
 from __future__ import annotations
 
-import difflib
 import math
 import os
 from dataclasses import dataclass, field
@@ -23,7 +22,7 @@ from typing import TYPE_CHECKING, Any, Final
 import numpy as np
 import numpy.typing as npt
 
-from taunav.errors import WorldError
+from taunav.errors import WorldError, did_you_mean
 from taunav.yamlio import load_yaml_text
 
 if TYPE_CHECKING:
@@ -571,12 +570,7 @@ class _Reader:
             raise self.fail(path, f"expected a mapping, got {_got(value)}")
         for key in value:
             if not isinstance(key, str) or key not in allowed:
-                close = difflib.get_close_matches(str(key), allowed, n=1, cutoff=0.6)
-                hint = (
-                    f"; did you mean {close[0]!r}?"
-                    if close
-                    else f"; expected one of {', '.join(allowed)}"
-                )
+                hint = did_you_mean(key, allowed) or f"; expected one of {', '.join(allowed)}"
                 raise self.fail(f"{path}.{key}" if path else str(key), f"unknown key{hint}")
         for key in required:
             if key not in value:
@@ -609,8 +603,7 @@ class _Reader:
         kinds = [kind.value for kind in TextureKind]
         kind_name = data["kind"]
         if kind_name not in kinds:
-            close = difflib.get_close_matches(str(kind_name), kinds, n=1, cutoff=0.6)
-            hint = f"; did you mean {close[0]!r}?" if close else ""
+            hint = did_you_mean(kind_name, kinds)
             detail = f"expected one of {', '.join(kinds)}, got {_got(kind_name)}{hint}"
             raise self.fail(f"{path}.kind", detail)
         kind = TextureKind(kind_name)
@@ -900,8 +893,7 @@ def load_world(world: str | os.PathLike[str]) -> World:
     path = Path(text_path).expanduser()
     if not path.is_file():
         if isinstance(world, str) and os.sep not in world and not path.suffix:
-            close = difflib.get_close_matches(world, ids, n=1, cutoff=0.5)
-            hint = f"; did you mean {close[0]!r}?" if close else ""
+            hint = did_you_mean(world, ids)
             msg = f"world {world!r}: not a bundled world ({', '.join(ids)}) nor a file{hint}"
         else:
             hint = f"; did you mean the bundled world {path.stem!r}?" if path.stem in ids else ""

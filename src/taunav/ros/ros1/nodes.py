@@ -36,7 +36,6 @@ so ``import taunav`` never needs it.
 
 from __future__ import annotations
 
-import difflib
 import enum
 import importlib
 import json
@@ -53,7 +52,7 @@ import numpy as np
 import yaml
 
 from taunav.config import apply_overrides, config_keys, config_to_dict
-from taunav.errors import ConfigError, InputError, TaunavError
+from taunav.errors import ConfigError, InputError, TaunavError, did_you_mean
 from taunav.experiments.episode import RunConfig
 from taunav.ros.core import (
     NODE_PARAMETERS,
@@ -417,8 +416,7 @@ class _Parameters:
         known = sorted({*options, *keys})
         for key in sorted(given):
             if key not in known:
-                close = difflib.get_close_matches(key, known, n=1, cutoff=0.6)
-                hint = f"; did you mean {param_name(close[0])}?" if close else ""
+                hint = did_you_mean(param_name(key), [param_name(k) for k in known])
                 msg = f"unknown parameter {param_name(key)}{hint}"
                 raise ConfigError(msg)
         self.options = {key: given.get(key, default) for key, (default, _) in options.items()}
