@@ -28,9 +28,10 @@ import numpy.typing as npt
 
 from taunav.errors import ConfigError, InputError
 from taunav.sim import raycast as _rc
+from taunav.sim.planes import DEFAULT_FLOOR, background_image, build_plane, draw_plane
 from taunav.sim.raycast import Layer, compile_scene
-from taunav.sim.texture import MipChain, TextureAtlas, mip_chain, surface_texels, texture_rng
-from taunav.sim.world import Pose2D, Surface, Texture, TextureKind, World
+from taunav.sim.texture import TextureAtlas, surface_texels, texture_rng
+from taunav.sim.world import Pose2D, World
 
 __all__ = [
     "CEILING_ID",
@@ -60,7 +61,6 @@ FLOOR_ID: Final = -2
 #: Surface id of the ceiling.
 CEILING_ID: Final = -3
 
-_DEFAULT_FLOOR: Final = Surface(Texture(TextureKind.UNIFORM, gray=100))
 # Silhouette edges are located to 1 / 16**2 = 1/256 px, finer than uint8 coverage.
 _EDGE_SEARCH_WAYS: Final = 16
 _EDGE_SEARCH_ROUNDS: Final = 2
@@ -402,21 +402,6 @@ class _Fetch:
 
 
 @dataclass(frozen=True)
-class _Plane:
-    """A floor or ceiling as the camera sees it: its rows, body-frame ray table, mip bands."""
-
-    rows: slice
-    forward_m: Float32Array  # (rows, W) forward offset of the plane point behind each pixel
-    left_m: Float32Array  # (rows, W) leftward offset
-    mips: MipChain
-    period_u_m: float
-    period_v_m: float
-    uniform: bool
-    # (first row, end row) within `rows`, mip level, per-pixel weight of level + 1 (or None).
-    bands: tuple[tuple[int, int, int, Float32Array | None], ...]
-
-
-@dataclass(frozen=True)
 class RayHits:
     """What rays through given image points hit (see :meth:`Renderer.ray_hits`).
 
@@ -585,90 +570,18 @@ class Renderer:
             or (np.all(visible == visible[0]) and visible[0] > camera.mount_height_m)
         )
         self._rise_m = visible - camera.mount_height_m
-        self._floor = self._plane(world.floor or _DEFAULT_FLOOR, ceiling=False)
-        self._ceiling = self._plane(world.ceiling, ceiling=True) if world.ceiling else None
-        self._background = self._make_background()
+        per_cell = self.options.texels_per_cell
+        floor = world.floor or DEFAULT_FLOOR
+        self._floor = build_plane(camera, floor, ceiling=False, texels_per_cell=per_cell)
+        self._ceiling = (
+            build_plane(camera, world.ceiling, ceiling=True, texels_per_cell=per_cell)
+            if world.ceiling
+            else None
+        )
+        self._background = background_image(
+            camera, self._floor, self._ceiling, sky_gray=self.options.sky_gray
+        )
         self.background_depth_m, self.background_id = self._background_truth()
-
-    # -------------------------------------------------------------- floor, ceiling, sky
-
-    def _plane(self, surface: Surface, *, ceiling: bool) -> _Plane:
-        camera = self.camera
-        fx, fy, cx, cy = camera.fx_px, camera.fy_px, camera.cx_px, camera.cy_px
-        mount = camera.mount_height_m
-        rise = surface.height_m - mount if ceiling else mount
-        rows = np.arange(camera.height_px, dtype=np.float64)
-        offset = (cy - rows) if ceiling else (rows - cy)
-        seen = np.flatnonzero(offset > 0.0)
-        first, end = (int(seen[0]), int(seen[-1]) + 1) if seen.size else (0, 0)
-        forward = rise * fy / offset[first:end]  # depth of the plane point in each row
-        image = surface_texels(
-            surface.texture,
-            extent_u_m=1.0,
-            extent_v_m=1.0,
-            closed_u=True,
-            wrap_v=True,
-            rng=texture_rng(surface.texture, role=2 if ceiling else 1, index=0),
-            texels_per_cell=self.options.texels_per_cell,
-        )
-        mips = mip_chain(image)
-        density = max(mips.texels_per_m_u[0], mips.texels_per_m_v[0])
-        # Footprint of a pixel on the plane: depth / fx across, and along the view direction
-        # the change of depth from one row to the next, depth^2 / (rise fy). Isotropic levels
-        # follow the larger one, so the far floor blurs rather than aliases.
-        footprint = np.maximum(forward / fx, forward**2 / (abs(rise) * fy))
-        lod = np.log2(np.maximum(footprint * density, 1e-12))
-        top_level = len(mips.levels) - 1
-        level = np.clip(np.floor(lod), 0, top_level).astype(int)
-        weight = np.where(level >= top_level, 0.0, np.clip(lod - level, 0.0, 1.0))
-        # Bands of rows sharing a level and whether they blend with the next one, so rows that
-        # need one level cost one remap.
-        blends = weight > 0.0
-        bands = []
-        start = 0
-        for index in range(1, len(level) + 1):
-            if index < len(level) and (level[index], blends[index]) == (
-                level[start],
-                blends[start],
-            ):
-                continue
-            weights = None
-            if blends[start]:
-                band_weight = weight[start:index].astype(np.float32)[:, None]
-                weights = np.ascontiguousarray(
-                    np.broadcast_to(band_weight, (index - start, camera.width_px))
-                )
-            bands.append((start, index, int(level[start]), weights))
-            start = index
-        left = forward[:, None] * ((cx - np.arange(camera.width_px, dtype=np.float64)) / fx)
-        return _Plane(
-            rows=slice(first, end),
-            forward_m=np.ascontiguousarray(
-                np.broadcast_to(forward[:, None], left.shape), dtype=np.float32
-            ),
-            left_m=left.astype(np.float32),
-            mips=mips,
-            period_u_m=mips.levels[0].shape[1] / mips.texels_per_m_u[0],
-            period_v_m=mips.levels[0].shape[0] / mips.texels_per_m_v[0],
-            uniform=surface.texture.kind is TextureKind.UNIFORM,
-            bands=tuple(bands),
-        )
-
-    def _make_background(self) -> UInt8Image:
-        """Sky (or the ceiling's mean) above the horizon, the floor's mean below, as uint8."""
-        camera = self.camera
-        upper = self._ceiling.mips.mean_gray if self._ceiling else float(self.options.sky_gray)
-        rows = np.arange(camera.height_px, dtype=np.float64)
-        # The row through the horizon mixes both by coverage.
-        below = np.clip(rows + 0.5 - camera.cy_px, 0.0, 1.0)
-        far = below * self._floor.mips.mean_gray + (1.0 - below) * upper
-        background = np.empty((camera.height_px, camera.width_px), dtype=np.uint8)
-        background[:] = np.rint(far).astype(np.uint8)[:, None]
-        for plane in (self._floor, self._ceiling):
-            if plane is not None and plane.uniform:
-                background[plane.rows] = np.uint8(round(plane.mips.mean_gray))
-        background.setflags(write=False)
-        return background
 
     def _background_truth(self) -> tuple[FloatArray, IndexArray]:
         """Per-row depth and id of floor, ceiling or sky (exact, in float64)."""
@@ -687,39 +600,6 @@ class Renderer:
         depth.setflags(write=False)
         ids.setflags(write=False)
         return depth, ids
-
-    def _draw_plane(self, out: UInt8Image, plane: _Plane, pose: Pose2D) -> None:
-        cv2 = self._cv2
-        c, s = math.cos(pose.theta_rad), math.sin(pose.theta_rad)
-        # Move the texture origin by whole periods next to the robot: coordinates stay small
-        # (cv2.remap takes 16-bit integer texel positions) and the pattern does not change.
-        x_rel = pose.x_m - math.floor(pose.x_m / plane.period_u_m) * plane.period_u_m
-        y_rel = pose.y_m - math.floor(pose.y_m / plane.period_v_m) * plane.period_v_m
-        target = out[plane.rows]
-        top_level = len(plane.mips.levels) - 1
-        for start, end, level, weights in plane.bands:
-            if level == top_level:
-                target[start:end] = plane.mips.levels[level][0, 0]
-                continue
-            forward, left = plane.forward_m[start:end], plane.left_m[start:end]
-            samples = []
-            for lv in (level,) if weights is None else (level, level + 1):
-                du, dv = plane.mips.texels_per_m_u[lv], plane.mips.texels_per_m_v[lv]
-                map_x = cv2.addWeighted(forward, c * du, left, -s * du, x_rel * du - 0.5)
-                map_y = cv2.addWeighted(forward, s * dv, left, c * dv, y_rel * dv - 0.5)
-                samples.append(
-                    cv2.remap(
-                        plane.mips.levels[lv],
-                        map_x,
-                        map_y,
-                        cv2.INTER_LINEAR,
-                        borderMode=cv2.BORDER_WRAP,
-                    )
-                )
-            if weights is None:
-                target[start:end] = samples[0]
-            else:
-                target[start:end] = cv2.blendLinear(samples[0], samples[1], 1.0 - weights, weights)
 
     # ------------------------------------------------------------------- walls
 
@@ -1034,7 +914,7 @@ class Renderer:
         out = self._background.copy()
         for plane in (self._floor, self._ceiling):
             if plane is not None and not plane.uniform:
-                self._draw_plane(out, plane, pose)
+                draw_plane(out, plane, pose, cv2=self._cv2)
         origin, dirs, layers = self._layers(pose)
         for layer in reversed(layers):  # painter's order: farthest first
             self._draw_layer(out, pose, origin, dirs, layer)
