@@ -318,7 +318,9 @@ def test_bad_encoding_and_bad_size(tmp_path: Path) -> None:
     path = _ros1_bag(tmp_path / "x.bag", messages)
     with pytest.raises(InputError, match=r"encoding 'yuv422' is not supported"):
         list(iter_bag_images(path, topic="/yuv"))
-    with pytest.raises(InputError, match=r"does not fit its 4 data bytes"):
+    with pytest.raises(
+        InputError, match=r"/short message 0: .* data: expected .* = 8 bytes, got 4"
+    ):
         list(iter_bag_images(path, topic="/short"))
 
 

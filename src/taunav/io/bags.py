@@ -20,10 +20,11 @@ complete, so an interrupted recording leaves nothing behind.
 Reading (:func:`iter_bag_images`, :func:`bag_image_topics`) accepts ROS 1 ``.bag`` files,
 rosbag2 directories, ``.mcap`` and ``.db3`` files, and ``sensor_msgs/Image`` (mono8, mono16,
 bgr8, rgb8, bgra8, rgba8, 8UC1, 8UC3, 16UC1; rows may be padded: ``step`` > width x bytes per
-pixel) or ``sensor_msgs/CompressedImage`` (decoded with OpenCV). Frames come back as 8-bit gray,
-shape (H, W), which is what perception tracks: colour is converted with OpenCV's BGR/RGB to gray
-weights, 16-bit values are scaled by 255 / 65535 (a fixed scale, never per frame, so brightness
-does not flicker between frames).
+pixel) or ``sensor_msgs/CompressedImage`` (decoded with OpenCV). Frames are decoded by
+:mod:`taunav.io.images`, the decoder live ROS messages go through too: 8-bit gray, shape (H, W),
+which is what perception tracks; colour is converted with OpenCV's BGR/RGB to gray weights,
+16-bit values are scaled by 255 / 65535 (a fixed scale, never per frame, so brightness does not
+flicker between frames); a message whose data is not ``step * height`` bytes is refused.
 """
 
 from __future__ import annotations
@@ -42,6 +43,7 @@ import numpy as np
 import numpy.typing as npt
 
 from taunav.errors import InputError
+from taunav.io.images import decode_compressed, decode_image
 from taunav.sim.world import Pose2D
 from taunav.types import Command, check_command
 
@@ -558,71 +560,20 @@ def _choose_topic(path: Path, topics: dict[str, str], topic: str | None) -> str:
     raise InputError(msg)
 
 
-_CHANNELS: Final = {
-    "mono8": (1, np.uint8),
-    "8uc1": (1, np.uint8),
-    "mono16": (1, np.uint16),
-    "16uc1": (1, np.uint16),
-    "bgr8": (3, np.uint8),
-    "rgb8": (3, np.uint8),
-    "8uc3": (3, np.uint8),
-    "bgra8": (4, np.uint8),
-    "rgba8": (4, np.uint8),
-}
-
-
 def _frame_from_image(message: Any, *, where: str) -> UInt8Image:
-    import cv2  # noqa: PLC0415
-
-    encoding = str(message.encoding).strip().lower()
-    if encoding not in _CHANNELS:
-        msg = (
-            f"{where}: image encoding {message.encoding!r} is not supported; expected one of "
-            f"{', '.join(sorted(_CHANNELS))}"
-        )
-        raise InputError(msg)
-    channels, dtype = _CHANNELS[encoding]
-    height, width, step = int(message.height), int(message.width), int(message.step)
-    itemsize = np.dtype(dtype).itemsize
-    row_bytes = width * channels * itemsize
-    data = np.asarray(message.data, dtype=np.uint8)
-    if height <= 0 or width <= 0 or step < row_bytes or data.size < step * (height - 1) + row_bytes:
-        msg = (
-            f"{where}: image {width}x{height} {encoding} with step {step} does not fit its "
-            f"{data.size} data bytes"
-        )
-        raise InputError(msg)
-    padded = np.zeros(step * height, dtype=np.uint8)
-    padded[: min(data.size, padded.size)] = data[: padded.size]
-    rows = padded.reshape(height, step)[:, :row_bytes]
-    if itemsize == 2:
-        order = ">" if int(message.is_bigendian) else "<"
-        values = np.ascontiguousarray(rows).view(f"{order}u2").reshape(height, width)
-        # Fixed full-range scale: a per-frame stretch would make brightness (and flow) flicker.
-        scaled = (values.astype(np.uint32) * 255 + 32767) // 65535
-        return scaled.astype(np.uint8)
-    pixels = np.ascontiguousarray(rows).reshape(height, width, channels)
-    if channels == 1:
-        return np.ascontiguousarray(pixels[:, :, 0])
-    codes = {
-        "bgr8": cv2.COLOR_BGR2GRAY,
-        "8uc3": cv2.COLOR_BGR2GRAY,
-        "rgb8": cv2.COLOR_RGB2GRAY,
-        "bgra8": cv2.COLOR_BGRA2GRAY,
-        "rgba8": cv2.COLOR_RGBA2GRAY,
-    }
-    return np.asarray(cv2.cvtColor(pixels, codes[encoding]), dtype=np.uint8)
+    return decode_image(
+        message.data,
+        height=int(message.height),
+        width=int(message.width),
+        encoding=str(message.encoding),
+        step=int(message.step),
+        is_bigendian=bool(message.is_bigendian),
+        where=where,
+    )
 
 
 def _frame_from_compressed(message: Any, *, where: str) -> UInt8Image:
-    import cv2  # noqa: PLC0415
-
-    data = np.asarray(message.data, dtype=np.uint8)
-    frame = cv2.imdecode(data, cv2.IMREAD_GRAYSCALE) if data.size else None
-    if frame is None:
-        msg = f"{where}: cannot decode the compressed image (format {message.format!r})"
-        raise InputError(msg)
-    return np.asarray(frame, dtype=np.uint8)
+    return decode_compressed(message.data, format_name=str(message.format), where=where)
 
 
 def _stamp_s(message: Any, bag_ns: int) -> float:

@@ -21,6 +21,7 @@ import numpy as np
 import numpy.typing as npt
 
 from taunav.errors import InputError
+from taunav.io.images import SUPPORTED_ENCODINGS, decode_compressed, decode_image
 from taunav.perception.flow import check_frame
 from taunav.types import Command, FlowField, RoiTaus
 
@@ -47,23 +48,6 @@ UInt8Image = npt.NDArray[np.uint8]
 Float32Array = npt.NDArray[np.float32]
 
 _NS_PER_S: Final = 1_000_000_000
-
-# encoding (lower case) -> (channels, bytes per channel, OpenCV conversion to gray or None).
-_ENCODINGS: Final = {
-    "mono8": (1, 1, None),
-    "8uc1": (1, 1, None),
-    "mono16": (1, 2, None),
-    "16uc1": (1, 2, None),
-    "bgr8": (3, 1, cv2.COLOR_BGR2GRAY),
-    "8uc3": (3, 1, cv2.COLOR_BGR2GRAY),
-    "rgb8": (3, 1, cv2.COLOR_RGB2GRAY),
-    "bgra8": (4, 1, cv2.COLOR_BGRA2GRAY),
-    "rgba8": (4, 1, cv2.COLOR_RGBA2GRAY),
-}
-
-#: sensor_msgs/Image encodings :func:`image_to_array` reads (sensor_msgs/image_encodings names).
-SUPPORTED_ENCODINGS: Final = ("mono8", "mono16", "bgr8", "rgb8", "bgra8", "rgba8", "8UC1", "8UC3",
-                              "16UC1")  # fmt: skip
 
 #: Encodings :func:`array_to_image` writes.
 _WRITE_ENCODINGS: Final = ("mono8", "bgr8", "rgb8", "mono16")
@@ -186,12 +170,16 @@ class CompressedImageData:
         object.__setattr__(self, "frame_id", str(self.frame_id))
 
 
-def image_to_array(msg: ImageData) -> UInt8Image:
-    """The frame of a sensor_msgs/Image as 8-bit gray.
+def image_to_array(msg: ImageData, *, where: str = "sensor_msgs/Image") -> UInt8Image:
+    """The frame of a sensor_msgs/Image as 8-bit gray (:func:`taunav.io.images.decode_image`).
 
     Colour is converted with OpenCV's gray weights; 16-bit values are scaled by 255 / 65535 (a
     fixed scale, so brightness does not flicker between frames); row padding (``step`` larger
-    than a row) is skipped.
+    than a row) is skipped. A bag's messages decode the same (:func:`taunav.io.iter_bag_images`).
+
+    Args:
+        msg: The message's fields.
+        where: What errors name (e.g. the topic).
 
     Returns:
         Shape (H, W), uint8 (read-only when it is a view of ``msg.data``).
@@ -204,39 +192,25 @@ def image_to_array(msg: ImageData) -> UInt8Image:
     if not isinstance(given, ImageData):
         msg_text = f"image_to_array: expected an ImageData, got {type(given).__name__}"
         raise InputError(msg_text)
-    key = msg.encoding.strip().lower()
-    if key not in _ENCODINGS:
-        text = (
-            f"image encoding {msg.encoding!r} is not supported; expected one of "
-            f"{', '.join(SUPPORTED_ENCODINGS)}"
-        )
-        raise InputError(text)
-    channels, depth, code = _ENCODINGS[key]
-    height, width, step = msg.height, msg.width, msg.step
-    row_bytes = width * channels * depth
-    if height <= 0 or width <= 0:
-        text = f"image {width}x{height} {msg.encoding}: expected a positive size"
-        raise InputError(text)
-    if step < row_bytes or len(msg.data) != step * height:
-        text = (
-            f"image {width}x{height} {msg.encoding}: step {step} and {len(msg.data)} data bytes "
-            f"disagree (expected step >= {row_bytes} and step * height bytes)"
-        )
-        raise InputError(text)
-    rows = np.frombuffer(msg.data, dtype=np.uint8).reshape(height, step)[:, :row_bytes]
-    if depth == 2:
-        order = ">" if msg.is_bigendian else "<"
-        values = np.ascontiguousarray(rows).view(f"{order}u2").reshape(height, width)
-        scaled = (values.astype(np.uint32) * 255 + 32767) // 65535  # rounded, fixed scale
-        return scaled.astype(np.uint8)
-    pixels = rows.reshape(height, width, channels) if channels > 1 else rows
-    if code is None:
-        return pixels if step == row_bytes else np.ascontiguousarray(pixels)
-    return np.asarray(cv2.cvtColor(np.ascontiguousarray(pixels), code), dtype=np.uint8)
+    return decode_image(
+        msg.data,
+        height=msg.height,
+        width=msg.width,
+        encoding=msg.encoding,
+        step=msg.step,
+        is_bigendian=msg.is_bigendian,
+        where=where,
+    )
 
 
-def compressed_to_array(msg: CompressedImageData) -> UInt8Image:
+def compressed_to_array(
+    msg: CompressedImageData, *, where: str = "sensor_msgs/CompressedImage"
+) -> UInt8Image:
     """The frame of a sensor_msgs/CompressedImage (JPEG, PNG, ...) as 8-bit gray.
+
+    Args:
+        msg: The message's fields.
+        where: What errors name (e.g. the topic).
 
     Returns:
         Shape (H, W), uint8.
@@ -248,12 +222,7 @@ def compressed_to_array(msg: CompressedImageData) -> UInt8Image:
     if not isinstance(given, CompressedImageData):
         text = f"compressed_to_array: expected a CompressedImageData, got {type(given).__name__}"
         raise InputError(text)
-    data = np.frombuffer(msg.data, dtype=np.uint8)
-    frame = cv2.imdecode(data, cv2.IMREAD_GRAYSCALE) if data.size else None
-    if frame is None:
-        text = f"compressed image ({msg.format!r}, {data.size} bytes): cannot be decoded"
-        raise InputError(text)
-    return np.asarray(frame, dtype=np.uint8)
+    return decode_compressed(msg.data, format_name=msg.format, where=where)
 
 
 def array_to_image(
