@@ -9,7 +9,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pytest
 
-from taunav.experiments import lagrangian, reproduce
+from taunav.experiments.reproduce.figures import save_figure
+from taunav.experiments.reproduce.report import write_report
 from taunav.io.atomic import atomic_path, write_bytes_atomic, write_text_atomic
 from taunav.io.video import VideoWriter
 
@@ -44,15 +45,15 @@ def _video(path: Path) -> None:
 
 
 def _reproduce_report(path: Path) -> None:
-    assert reproduce.write_report([], out_dir=path.parent, fast=True) == path
+    assert write_report([], out_dir=path.parent, fast=True) == path
 
 
 def _reproduce_figure(path: Path) -> None:
-    reproduce._save_figure(_FakeFigure(), path)
+    save_figure(_FakeFigure(), path)
 
 
 def _lagrangian_figure(path: Path) -> None:
-    lagrangian._save(_FakeFigure(), path)
+    save_figure(_FakeFigure(), path, tight=False)
 
 
 WRITERS: dict[str, tuple[Callable[[Path], None], str]] = {
@@ -61,8 +62,8 @@ WRITERS: dict[str, tuple[Callable[[Path], None], str]] = {
     "atomic_path": (_atomic_path, "a.csv"),
     "VideoWriter": (_video, "camera.mp4"),
     "reproduce.write_report": (_reproduce_report, "REPORT.md"),
-    "reproduce._save_figure": (_reproduce_figure, "fig.png"),
-    "lagrangian._save": (_lagrangian_figure, "fig.png"),
+    "reproduce.save_figure": (_reproduce_figure, "fig.png"),
+    "reproduce.save_figure(tight=False)": (_lagrangian_figure, "fig.png"),
 }
 
 

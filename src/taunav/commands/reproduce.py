@@ -33,12 +33,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def main(args: argparse.Namespace) -> int:
     """Run the selected studies, write their PNGs and REPORT.md, print a one-line summary each."""
     from taunav.errors import TaunavError
-    from taunav.experiments.reproduce import Verdict, default_registry, reproduce
+    from taunav.experiments.reproduce import Verdict, default_registry, listing, reproduce
 
     registry = default_registry()
     if args.list:
-        for study in registry.studies:
-            print(f"{study.study_id:8s} {study.title}")
+        for line in listing(registry):
+            print(line)
         return 0
     out = Path("out/reproduce") if args.out is None else Path(args.out)
     if out.exists() and not out.is_dir():
