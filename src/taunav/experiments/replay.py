@@ -23,8 +23,6 @@ from __future__ import annotations
 import csv
 import io
 import math
-import shutil
-import tempfile
 from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
@@ -34,7 +32,7 @@ import numpy as np
 
 from taunav.errors import InputError
 from taunav.io.atomic import write_text_atomic
-from taunav.io.bags import iter_bag_images
+from taunav.io.bags import BagFormat, MessageBagWriter, iter_bag_images
 from taunav.ros.convert import ImageData, TwistData, split_stamp
 from taunav.ros.msgdefs import msg_type, rosbags_types
 from taunav.ros.nodes import TOPICS, CombinedCore
@@ -121,26 +119,21 @@ class ReplaySummary:
 
 
 class _McapOut:
-    """The output MCAP, built in a temporary folder beside its destination."""
+    """The output MCAP (written by :class:`taunav.io.bags.MessageBagWriter`)."""
 
     def __init__(self, path: Path) -> None:
-        from rosbags.rosbag2 import StoragePlugin, Writer  # noqa: PLC0415  # heavy
-        from rosbags.typesys import Stores, get_typestore  # noqa: PLC0415
-
         self.path = path
         # Built beside the output folder, which appears only once the bag is complete.
-        staging = path.parent.parent
-        staging.mkdir(parents=True, exist_ok=True)
-        self._tmp = Path(tempfile.mkdtemp(prefix=f".{path.parent.name}.replay.", dir=staging))
-        self.store = get_typestore(Stores.ROS2_KILTED)
-        self.store.register(rosbags_types())
-        self._types = self.store.types
-        self._writer = Writer(self._tmp / path.stem, version=9, storage_plugin=StoragePlugin.MCAP)
-        self._writer.open()
-        self._connections = {
-            topic: self._writer.add_connection(topic, msgtype, typestore=self.store)
-            for topic, msgtype in OUTPUT_TOPICS.items()
-        }
+        self._bag = MessageBagWriter(
+            path,
+            bag_format=BagFormat.ROS2_MCAP,
+            overwrite=True,
+            types=rosbags_types(),
+            staging_dir=path.parent.parent,
+        )
+        self._types = self._bag.types
+        for topic, msgtype in OUTPUT_TOPICS.items():
+            self._bag.connect(topic, msgtype)
         self.counts: Counter[str] = Counter()
 
     def _header(self, stamp_s: float) -> Any:  # a rosbags message class
@@ -149,9 +142,8 @@ class _McapOut:
         return self._types["std_msgs/msg/Header"](stamp=stamp, frame_id=_FRAME_ID)
 
     def _put(self, topic: str, stamp_s: float, message: object) -> None:
-        data = self.store.serialize_cdr(message, OUTPUT_TOPICS[topic])
         sec, nanosec = split_stamp(stamp_s)
-        self._writer.write(self._connections[topic], sec * 1_000_000_000 + nanosec, data)
+        self._bag.write(topic, OUTPUT_TOPICS[topic], sec * 1_000_000_000 + nanosec, message)
         self.counts[topic] += 1
 
     def flow(self, msg: OpticalFlowData) -> None:
@@ -184,14 +176,7 @@ class _McapOut:
         ))  # fmt: skip
 
     def close(self, *, keep: bool) -> None:
-        try:
-            self._writer.close()
-            if keep:
-                built = next((self._tmp / self.path.stem).glob("*.mcap"))
-                self.path.parent.mkdir(parents=True, exist_ok=True)
-                built.replace(self.path)
-        finally:
-            shutil.rmtree(self._tmp, ignore_errors=True)
+        self._bag.close(keep=keep)
 
 
 def _fmt(value: float) -> str:

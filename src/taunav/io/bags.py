@@ -15,7 +15,9 @@ Every message is stamped in the bag with the sample's time (nanoseconds; stamps 
 nearest nanosecond). A ROS 2 bag is a rosbag2 directory holding one MCAP file, or a bare
 ``.mcap`` file when the path ends in ``.mcap``; a ROS 1 bag is a ``.bag`` file. Writes are atomic:
 the bag is built beside its destination under a temporary name and renamed into place when it is
-complete, so an interrupted recording leaves nothing behind.
+complete, so an interrupted recording leaves nothing behind. Messages are ROS 2 Kilted's or ROS 1
+Noetic's (:func:`typestore_for`, the one type-store policy; ROS 2 bags carry their definitions),
+and every bag, ``taunav replay``'s output too, is written by :class:`MessageBagWriter`.
 
 Reading (:func:`iter_bag_images`, :func:`bag_image_topics`) accepts ROS 1 ``.bag`` files,
 rosbag2 directories, ``.mcap`` and ``.db3`` files, and ``sensor_msgs/Image`` (mono8, mono16,
@@ -49,7 +51,7 @@ from taunav.types import Command, check_command
 
 if TYPE_CHECKING:
     import os
-    from collections.abc import Iterable, Iterator
+    from collections.abc import Iterable, Iterator, Mapping
     from types import TracebackType
 
 __all__ = [
@@ -58,8 +60,10 @@ __all__ = [
     "BagSample",
     "BagTopics",
     "BagWriter",
+    "MessageBagWriter",
     "bag_image_topics",
     "iter_bag_images",
+    "typestore_for",
     "write_ros1_bag",
     "write_ros2_bag",
 ]
@@ -170,24 +174,186 @@ def _stamp_ns(stamp_s: float) -> int:
 # -- writing ------------------------------------------------------------------------------------
 
 
+def typestore_for(*, ros1: bool) -> Any:
+    """The type store of taunav's bags: the one policy for every bag written or read.
+
+    ROS 1 bags use Noetic's message definitions; ROS 2 bags Kilted's, the distribution the
+    project's ROS 2 nodes run on (``scripts/setup_ros2.sh``). Written ROS 2 bags carry their
+    definitions (MCAP schemas), so other distributions read them; reading, this store only
+    serves bags that carry none (older rosbag2 ``.db3``), whose standard messages are laid out
+    alike from Humble to Kilted.
+
+    Args:
+        ros1: ROS 1 (Noetic) rather than ROS 2 (Kilted).
+
+    Returns:
+        A new rosbags ``Typestore``: register extra types on it freely.
+    """
+    from rosbags.typesys import Stores, get_typestore  # noqa: PLC0415 -- heavy, optional
+
+    return get_typestore(Stores.ROS1_NOETIC if ros1 else Stores.ROS2_KILTED)
+
+
+class MessageBagWriter:
+    """Streams ROS messages (rosbags message objects) into one bag, atomically.
+
+    The one bag writer of taunav: :class:`BagWriter` (episodes) and ``taunav replay``'s output
+    both write through it. Messages are built from :attr:`types` (the store of
+    :func:`typestore_for`); the bag is built under a temporary name in ``staging_dir`` and
+    renamed onto ``path`` by :meth:`close`, so an interrupted write leaves nothing behind. Use
+    as a context manager (the bag is kept only if the block ends without an exception).
+
+    Args:
+        path: Destination: a directory (rosbag2), a ``.mcap`` file or a ``.bag`` file.
+        bag_format: Container; default from the path (``.bag`` -> ROS 1, else ROS 2 MCAP).
+        overwrite: Replace an existing bag at ``path`` (else that is an error).
+        types: Extra message definitions to register (rosbags ``get_types_from_msg`` output,
+            e.g. taunav_msgs).
+        staging_dir: Folder the temporary bag is built in: ``path``'s folder (default) or one of
+            its ancestors, whose missing sub-folders down to ``path`` then appear only with the
+            finished bag.
+
+    Raises:
+        InputError: If ``path`` exists and ``overwrite`` is False, ``staging_dir`` cannot be
+            created or is not an ancestor of ``path``, or a ROS 1 bag is asked for at a path not
+            ending in ``.bag``.
+    """
+
+    def __init__(
+        self,
+        path: str | os.PathLike[str],
+        *,
+        bag_format: BagFormat | None = None,
+        overwrite: bool = False,
+        types: Mapping[str, Any] | None = None,
+        staging_dir: str | os.PathLike[str] | None = None,
+    ) -> None:
+        self.path = Path(path)
+        chosen: object = BagFormat.from_path(self.path) if bag_format is None else bag_format
+        if not isinstance(chosen, BagFormat):
+            msg = f"bag_format: expected a BagFormat, got {bag_format!r}"
+            raise InputError(msg)
+        self.bag_format = chosen
+        self.ros1 = self.bag_format is BagFormat.ROS1
+        if self.ros1 and self.path.suffix.lower() != ".bag":
+            msg = f"{self.path}: a ROS 1 bag must be a file ending in .bag"
+            raise InputError(msg)
+        self._overwrite = overwrite
+        if self.path.exists() and not overwrite:
+            msg = f"{self.path}: exists already; pass overwrite=True to replace it"
+            raise InputError(msg)
+        staging = self.path.parent if staging_dir is None else Path(staging_dir)
+        if staging != self.path.parent and staging not in self.path.parents:
+            msg = f"staging_dir {staging}: expected a folder that holds {self.path}"
+            raise InputError(msg)
+        # Named after the first new name below the staging folder, where the bag will appear.
+        first = self.path.relative_to(staging).parts[0]
+        try:
+            staging.mkdir(parents=True, exist_ok=True)
+            self._tmp_dir = Path(tempfile.mkdtemp(prefix=f".{first}.", dir=staging))
+        except OSError as exc:
+            msg = f"{self.path}: cannot create the bag ({exc.strerror or exc})"
+            raise InputError(msg) from None
+        self.store = typestore_for(ros1=self.ros1)
+        if types:
+            self.store.register(types)
+        #: Message classes by type name (``sensor_msgs/msg/Image``, ...).
+        self.types: Mapping[str, Any] = self.store.types
+        self._connections: dict[str, Any] = {}
+        self.closed = False
+        try:
+            self._writer: Any = self._open()
+        except Exception:
+            shutil.rmtree(self._tmp_dir, ignore_errors=True)
+            raise
+
+    def _open(self) -> Any:
+        if self.ros1:
+            from rosbags.rosbag1 import Writer as Writer1  # noqa: PLC0415
+
+            writer1 = Writer1(self._tmp_dir / self.path.name)
+            writer1.open()
+            return writer1
+        from rosbags.rosbag2 import StoragePlugin  # noqa: PLC0415
+        from rosbags.rosbag2 import Writer as Writer2  # noqa: PLC0415
+
+        # rosbag2 names its storage file after its directory: build it under the final name.
+        stem = self.path.stem if self.path.suffix.lower() == ".mcap" else self.path.name
+        writer2 = Writer2(self._tmp_dir / stem, version=9, storage_plugin=StoragePlugin.MCAP)
+        writer2.open()
+        return writer2
+
+    def connect(self, topic: str, msgtype: str) -> None:
+        """Declare ``topic`` (of ``msgtype``) now, so the bag lists it even without messages."""
+        if topic not in self._connections:
+            self._connections[topic] = self._writer.add_connection(
+                topic, msgtype, typestore=self.store
+            )
+
+    def write(self, topic: str, msgtype: str, stamp_ns: int, message: object) -> None:
+        """Append ``message`` (of ``msgtype``) on ``topic`` at bag time ``stamp_ns``.
+
+        Raises:
+            InputError: If the writer is closed.
+        """
+        if self.closed:
+            msg = f"{self.path}: the bag writer is closed"
+            raise InputError(msg)
+        self.connect(topic, msgtype)
+        if self.ros1:
+            data = bytes(self.store.serialize_ros1(message, msgtype))
+        else:
+            data = bytes(self.store.serialize_cdr(message, msgtype))
+        self._writer.write(self._connections[topic], stamp_ns, data)
+
+    def close(self, *, keep: bool = True) -> None:
+        """Finish the bag and move it to ``path`` (if ``keep``), or discard it."""
+        if self.closed:
+            return
+        self.closed = True
+        try:
+            self._writer.close()
+            if keep:
+                self._publish()
+        finally:
+            shutil.rmtree(self._tmp_dir, ignore_errors=True)
+
+    def _publish(self) -> None:
+        built = self._tmp_dir / (self.path.name if self.ros1 else self._writer.path.name)
+        if self.bag_format is BagFormat.ROS2_MCAP and self.path.suffix.lower() == ".mcap":
+            built = next(built.glob("*.mcap"))
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        if self.path.exists():
+            if not self._overwrite:  # appeared while we were writing
+                msg = f"{self.path}: exists already; pass overwrite=True to replace it"
+                raise InputError(msg)
+            trash = self._tmp_dir / ".replaced"
+            self.path.replace(trash)
+        built.replace(self.path)
+
+    def __enter__(self) -> Self:
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        self.close(keep=exc_type is None)
+
+
 class _Messages:
-    """Builds messages of one ROS version from a typestore."""
+    """Builds the messages of a :class:`BagSample` from a bag's message classes."""
 
-    def __init__(self, *, ros1: bool, topics: BagTopics) -> None:
-        from rosbags.typesys import Stores, get_typestore  # noqa: PLC0415 -- heavy, optional
-
+    def __init__(self, *, ros1: bool, topics: BagTopics, types: Mapping[str, Any]) -> None:
         self.ros1 = ros1
         self.topics = topics
-        self.store = get_typestore(Stores.ROS1_NOETIC if ros1 else Stores.ROS2_HUMBLE)
+        self._types = types
         self._seq = 0
 
     def _type(self, name: str) -> Any:
-        return self.store.types[name]
-
-    def serialize(self, message: object, msgtype: str) -> bytes:
-        if self.ros1:
-            return bytes(self.store.serialize_ros1(message, msgtype))
-        return bytes(self.store.serialize_cdr(message, msgtype))
+        return self._types[name]
 
     def header(self, stamp_ns: int, frame_id: str) -> object:
         time = self._type("builtin_interfaces/msg/Time")(
@@ -248,7 +414,8 @@ class BagWriter:
     """Streams :class:`BagSample` values into a ROS 2 (MCAP) or ROS 1 bag, atomically.
 
     Use as a context manager; the bag appears at ``path`` only when the block ends without an
-    exception (and :meth:`close` is reached). Stamps must not decrease.
+    exception (and :meth:`close` is reached). Stamps must not decrease. The messages are built
+    here and written by a :class:`MessageBagWriter`.
 
     Args:
         path: Destination: a directory (rosbag2), a ``.mcap`` file or a ``.bag`` file.
@@ -269,66 +436,13 @@ class BagWriter:
         topics: BagTopics | None = None,
         overwrite: bool = False,
     ) -> None:
-        self.path = Path(path)
-        chosen: object = BagFormat.from_path(self.path) if bag_format is None else bag_format
-        if not isinstance(chosen, BagFormat):
-            msg = f"bag_format: expected a BagFormat, got {bag_format!r}"
-            raise InputError(msg)
-        self.bag_format = chosen
-        if self.bag_format is BagFormat.ROS1 and self.path.suffix.lower() != ".bag":
-            msg = f"{self.path}: a ROS 1 bag must be a file ending in .bag"
-            raise InputError(msg)
         self.topics = BagTopics() if topics is None else topics
-        self._overwrite = overwrite
-        if self.path.exists() and not overwrite:
-            msg = f"{self.path}: exists already; pass overwrite=True to replace it"
-            raise InputError(msg)
-        try:
-            self.path.parent.mkdir(parents=True, exist_ok=True)
-            self._tmp_dir = Path(
-                tempfile.mkdtemp(prefix=f".{self.path.name}.", dir=self.path.parent)
-            )
-        except OSError as exc:
-            msg = f"{self.path}: cannot create the bag ({exc.strerror or exc})"
-            raise InputError(msg) from None
-        self._ros1 = self.bag_format is BagFormat.ROS1
-        self._messages = _Messages(ros1=self._ros1, topics=self.topics)
-        self._connections: dict[str, Any] = {}
+        self._bag = MessageBagWriter(path, bag_format=bag_format, overwrite=overwrite)
+        self.path = self._bag.path
+        self.bag_format = self._bag.bag_format
+        self._messages = _Messages(ros1=self._bag.ros1, topics=self.topics, types=self._bag.types)
         self._last_stamp_ns = -1
         self.samples_written = 0
-        self._closed = False
-        try:
-            self._writer: Any = self._open()
-        except Exception:
-            shutil.rmtree(self._tmp_dir, ignore_errors=True)
-            raise
-
-    def _open(self) -> Any:
-        if self._ros1:
-            from rosbags.rosbag1 import Writer as Writer1  # noqa: PLC0415
-
-            writer1 = Writer1(self._tmp_dir / self.path.name)
-            writer1.open()
-            return writer1
-        from rosbags.rosbag2 import StoragePlugin  # noqa: PLC0415
-        from rosbags.rosbag2 import Writer as Writer2  # noqa: PLC0415
-
-        # rosbag2 names its storage file after its directory: build it under the final name.
-        stem = self.path.stem if self.path.suffix.lower() == ".mcap" else self.path.name
-        writer2 = Writer2(self._tmp_dir / stem, version=9, storage_plugin=StoragePlugin.MCAP)
-        writer2.open()
-        return writer2
-
-    def _connection(self, topic: str, msgtype: str) -> Any:
-        connection = self._connections.get(topic)
-        if connection is None:
-            connection = self._writer.add_connection(topic, msgtype, typestore=self._messages.store)
-            self._connections[topic] = connection
-        return connection
-
-    def _put(self, topic: str, msgtype: str, stamp_ns: int, message: object) -> None:
-        data = self._messages.serialize(message, msgtype)
-        self._writer.write(self._connection(topic, msgtype), stamp_ns, data)
 
     def write(self, sample: BagSample) -> None:
         """Append one sample (its image, and its pose and command when given).
@@ -337,7 +451,7 @@ class BagWriter:
             InputError: If the writer is closed, the value is not a BagSample, or its stamp is
                 earlier than the previous sample's.
         """
-        if self._closed:
+        if self._bag.closed:
             msg = f"{self.path}: the bag writer is closed"
             raise InputError(msg)
         value: object = sample
@@ -352,38 +466,18 @@ class BagWriter:
             )
             raise InputError(msg)
         self._last_stamp_ns = stamp_ns
-        topics = self.topics
-        self._put(topics.image, _IMAGE, stamp_ns, self._messages.image(stamp_ns, sample.image))
+        topics, bag = self.topics, self._bag
+        bag.write(topics.image, _IMAGE, stamp_ns, self._messages.image(stamp_ns, sample.image))
         if sample.pose is not None:
             message = self._messages.odometry(stamp_ns, sample.pose)
-            self._put(topics.odom, _ODOMETRY, stamp_ns, message)
+            bag.write(topics.odom, _ODOMETRY, stamp_ns, message)
         if sample.command is not None:
-            self._put(topics.cmd_vel, _TWIST, stamp_ns, self._messages.twist(sample.command))
+            bag.write(topics.cmd_vel, _TWIST, stamp_ns, self._messages.twist(sample.command))
         self.samples_written += 1
 
     def close(self, *, keep: bool = True) -> None:
         """Finish the bag and move it to ``path`` (if ``keep``), or discard it."""
-        if self._closed:
-            return
-        self._closed = True
-        try:
-            self._writer.close()
-            if keep:
-                self._publish()
-        finally:
-            shutil.rmtree(self._tmp_dir, ignore_errors=True)
-
-    def _publish(self) -> None:
-        built = self._tmp_dir / (self.path.name if self._ros1 else self._writer.path.name)
-        if self.bag_format is BagFormat.ROS2_MCAP and self.path.suffix.lower() == ".mcap":
-            built = next(built.glob("*.mcap"))
-        if self.path.exists():
-            if not self._overwrite:  # appeared while we were writing
-                msg = f"{self.path}: exists already; pass overwrite=True to replace it"
-                raise InputError(msg)
-            trash = self._tmp_dir / ".replaced"
-            self.path.replace(trash)
-        built.replace(self.path)
+        self._bag.close(keep=keep)
 
     def __enter__(self) -> Self:
         return self
@@ -491,7 +585,6 @@ def _read_errors() -> tuple[type[BaseException], ...]:
 @contextlib.contextmanager
 def _open_reader(path: Path) -> Iterator[Any]:
     from rosbags.highlevel import AnyReader  # noqa: PLC0415
-    from rosbags.typesys import Stores, get_typestore  # noqa: PLC0415
 
     if not path.exists():
         msg = f"{path}: no such bag (expected a .bag, .mcap or .db3 file or a rosbag2 folder)"
@@ -501,7 +594,7 @@ def _open_reader(path: Path) -> Iterator[Any]:
         raise InputError(msg)
     errors = _read_errors()
     try:
-        reader = AnyReader([path], default_typestore=get_typestore(Stores.ROS2_HUMBLE))
+        reader = AnyReader([path], default_typestore=typestore_for(ros1=False))
         reader.open()
     except InputError:
         raise
