@@ -42,10 +42,13 @@ from taunav.sim.env import make
 from taunav.sim.robot import RobotConfig
 from taunav.sim.world import World, load_world
 from taunav.types import REGION_NAMES, RoiTaus
+from taunav.viewer.observer import ObservedFrame
 
 if TYPE_CHECKING:
     import os
     from collections.abc import Mapping
+
+    from taunav.viewer.observer import FrameObserver
 
 
 __all__ = ["EpisodeRecord", "RunConfig", "SimConfig", "run_config", "run_episode"]
@@ -223,6 +226,7 @@ def run_episode(
     out_dir: str | os.PathLike[str] | None = None,
     video: bool = False,
     plots: bool = True,
+    observer: FrameObserver | None = None,
 ) -> EpisodeMetrics:
     """Run one closed-loop episode and return its metrics; optionally write its artefacts.
 
@@ -239,6 +243,10 @@ def run_episode(
         out_dir: Where to write metrics.json, trajectory.csv, plots and video; None = nothing.
         video: Also write camera.mp4 (annotated camera view) into ``out_dir``.
         plots: Write trajectory.png and timeline.png (when ``out_dir`` is given).
+        observer: Told of the world and the regions before the first frame, then of every
+            frame (its image when rendered, flow, stamp, pose, the controller's answer):
+            e.g. the Rerun viewer (:mod:`taunav.viewer`). It only looks: the run is the same
+            with or without it.
     """
     cfg = RunConfig() if config is None else config
     world_obj = world if isinstance(world, World) else load_world(world)
@@ -267,6 +275,8 @@ def run_episode(
         skip = cfg.sim.skip_unused_frames and cfg.spa.enabled
         track = True
         after_gap = False
+        if observer is not None:
+            observer.start(layout=layout, world=env.world)
         while True:
             stamp_s = float(info["stamp_s"])
             flow = None
@@ -283,6 +293,12 @@ def run_episode(
             last_taus = step.roi_taus if step.roi_taus is not None else last_taus
             if writer is not None:
                 writer.write(annotate_frame(obs, flow, last_taus, layout=layout))
+            if observer is not None:
+                observer.frame(ObservedFrame(
+                    index=len(record.t_s) - 1, stamp_s=stamp_s,
+                    image=obs if info["frame_rendered"] else None, flow=flow, step=step,
+                    command=step.command, pose=info["pose"],
+                ))  # fmt: skip
             if env.done:
                 break
             track = not skip or controller.needs_frame(env.next_stamp_s)

@@ -33,10 +33,11 @@ import numpy as np
 from taunav.errors import InputError
 from taunav.io.atomic import write_text_atomic
 from taunav.io.bags import BagFormat, MessageBagWriter, iter_bag_images
-from taunav.ros.convert import ImageData, TwistData, split_stamp
+from taunav.ros.convert import ImageData, TwistData, flow_from_wire, split_stamp
 from taunav.ros.msgdefs import msg_type, rosbags_types
 from taunav.ros.nodes import TOPICS, CombinedCore
-from taunav.types import REGION_NAMES
+from taunav.types import REGION_NAMES, Command
+from taunav.viewer.observer import ObservedFrame
 
 if TYPE_CHECKING:
     import os
@@ -48,6 +49,7 @@ if TYPE_CHECKING:
     from taunav.ros.convert import OpticalFlowData, TauValuesData
     from taunav.ros.intrinsics import CameraIntrinsics
     from taunav.types import RoiTaus
+    from taunav.viewer.observer import FrameObserver
 
 __all__ = ["CSV_COLUMNS", "OUTPUT_TOPICS", "ReplaySummary", "replay_bag"]
 
@@ -234,6 +236,7 @@ def replay_bag(
     tick_hz: float = 10.0,
     plots: bool = True,
     log: Callable[[str], None] | None = None,
+    observer: FrameObserver | None = None,
 ) -> ReplaySummary:
     """Run the combined node on a recorded bag and write what it would publish (module doc).
 
@@ -248,6 +251,9 @@ def replay_bag(
         tick_hz: Rate of the node's safety timer on the bag's clock, > 0.
         plots: Write timeline.png.
         log: Called with every line the node logs; None = only collected in the summary.
+        observer: Told of the regions before the first frame, then of every accepted frame
+            (image, flow, stamp, the controller's answer, the command sent): e.g. the Rerun
+            viewer (:mod:`taunav.viewer`). It only looks: the outputs are the same without it.
 
     Returns:
         What was read and written.
@@ -281,9 +287,12 @@ def replay_bag(
     timeline = _Timeline([], [], [], [], [], [])
     keep = False
     try:
+        if observer is not None:
+            observer.start(layout=core.layout, world=None)
         read, ignored = _replay(
-            frames, core, mcap, timeline, tick_period_s=1.0 / tick_hz, debug_hz=debug_hz
-        )
+            frames, core, mcap, timeline, tick_period_s=1.0 / tick_hz, debug_hz=debug_hz,
+            observer=observer,
+        )  # fmt: skip
         if not timeline.t_s:
             msg = f"{source}: no usable frame on {topic} ({read} read)"
             raise InputError(msg)
@@ -317,6 +326,7 @@ def _replay(
     *,
     tick_period_s: float,
     debug_hz: float | None,
+    observer: FrameObserver | None = None,
 ) -> tuple[int, int]:
     """Feed the frames to the node and record what it publishes; (frames read, ignored)."""
     read = ignored = 0
@@ -349,6 +359,13 @@ def _replay(
             mcap.image(core.debug_image())
             next_debug_s = stamp_s + (1.0 / debug_hz if debug_hz else 0.0)
         timeline.add(read - 1, stamp_s, core, result.twist)
+        output = core.last_output
+        if observer is not None and output is not None:
+            observer.frame(ObservedFrame(
+                index=read - 1, stamp_s=stamp_s, image=frame,
+                flow=None if result.flow is None else flow_from_wire(result.flow), step=output,
+                command=Command(result.twist.linear_x, result.twist.angular_z),
+            ))  # fmt: skip
     return read, ignored
 
 
