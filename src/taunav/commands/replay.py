@@ -4,9 +4,10 @@ Reads the camera topic of a ROS 1 ``.bag`` or a ROS 2 bag (rosbag2 folder, ``.mc
 runs the combined node on the recorded stamps and writes to ``--out`` (default ``out/replay``):
 ``replay.mcap`` (/optical_flow, /tau_values, /jackal_velocity_controller/cmd_vel and the
 annotated /taunav/debug_image, viewable in Foxglove), ``taus.csv`` and ``timeline.png``
-(:mod:`taunav.experiments.replay`). Prints a JSON summary on stdout; what the node logs goes to
-stderr. Exit 2, with one line, for a missing or truncated bag, a missing topic (listing the
-bag's image topics), or bad options.
+(:mod:`taunav.experiments.replay`). ``--viewer`` streams the replay live to a Rerun viewer and
+``--viewer-out FILE.rrd`` records it (docs/viewer.md). Prints a JSON summary on stdout; what the
+node logs goes to stderr. Exit 2, with one line, for a missing or truncated bag, a missing topic
+(listing the bag's image topics), bad options, or a viewer flag without rerun-sdk.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from taunav.commands.options import add_config_arguments, overrides_from_args
+from taunav.commands.run import add_viewer_arguments, viewer_from_args
 from taunav.errors import TaunavError
 
 if TYPE_CHECKING:
@@ -58,6 +60,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="most annotated debug images per second of bag time (default: every frame; 0: none)",
     )
     parser.add_argument("--no-plot", action="store_true", help="do not write timeline.png")
+    add_viewer_arguments(parser)
 
 
 def _rate(text: str | None) -> float | None:
@@ -87,14 +90,19 @@ def main(args: argparse.Namespace) -> int:
         intrinsics = None if args.camera_info is None else load_intrinsics_yaml(args.camera_info)
         if args.undistort and intrinsics is None:
             warn("--undistort needs --camera-info FILE.yaml; features are not undistorted")
-        summary = replay_bag(
-            args.bag, out_dir=args.out, image_topic=args.image_topic, config=config,
-            intrinsics=intrinsics, undistort=args.undistort, debug_hz=_rate(args.debug_hz),
-            plots=not args.no_plot, log=warn,
-        )  # fmt: skip
+        debug_hz = _rate(args.debug_hz)
+        name = f"taunav replay {Path(args.bag).name}"
+        with viewer_from_args(args, recording_name=name, floor_plan=False) as observer:
+            summary = replay_bag(
+                args.bag, out_dir=args.out, image_topic=args.image_topic, config=config,
+                intrinsics=intrinsics, undistort=args.undistort, debug_hz=debug_hz,
+                plots=not args.no_plot, log=warn, observer=observer,
+            )  # fmt: skip
     except TaunavError as exc:
         print(f"taunav replay: error: {exc}", file=sys.stderr)
         return 2
     print(json.dumps(summary.to_json()), file=sys.stdout)
     print(f"wrote {args.out}/", file=sys.stderr)
+    if args.viewer_out is not None:
+        print(f"wrote {args.viewer_out}", file=sys.stderr)
     return 0
