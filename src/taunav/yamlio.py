@@ -24,7 +24,7 @@ if TYPE_CHECKING:
 
     from taunav.errors import TaunavError
 
-__all__ = ["load_yaml_file", "load_yaml_text", "parse_yaml_value"]
+__all__ = ["load_yaml_file", "load_yaml_text", "parse_yaml_value", "read_text_file"]
 
 _MERGE_TAG = "tag:yaml.org,2002:merge"
 
@@ -106,14 +106,30 @@ def load_yaml_file(
     Raises:
         TaunavError: Of class ``error``, if the file cannot be read or is not valid YAML.
     """
+    text = read_text_file(path, error=error, what=what)
+    return load_yaml_text(text, source=str(Path(path)), error=error)
+
+
+def read_text_file(
+    path: str | os.PathLike[str], *, error: type[TaunavError], what: str = "file"
+) -> str:
+    """The UTF-8 text of a file, or one line naming the file and why it cannot be read.
+
+    Args:
+        path: The file.
+        error: The exception class to raise.
+        what: What the file is (e.g. ``"camera calibration"``).
+
+    Raises:
+        TaunavError: Of class ``error``: ``path: cannot read the <what> (reason)``.
+    """
     file = Path(path)
     try:
-        text = file.read_text(encoding="utf-8")
+        return file.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
         reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else exc
         msg = f"{file}: cannot read the {what} ({reason})"
         raise error(msg) from None
-    return load_yaml_text(text, source=str(file), error=error)
 
 
 def parse_yaml_value(raw: str, *, source: str, error: type[TaunavError]) -> Any:

@@ -6,6 +6,7 @@ import ast
 import subprocess
 import sys
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Any
 
 import cv2
@@ -119,19 +120,22 @@ def test_short_data_is_refused_from_a_bag_like_live(
     assert str(live.value).split("/cam: ", 1)[1] == str(bag.value).split("message 0: ", 1)[1]
 
 
+def _fields(data: bytes, *, height: int, width: int, encoding: str, step: int) -> Any:
+    return SimpleNamespace(
+        data=data, height=height, width=width, encoding=encoding, step=step, is_bigendian=False
+    )
+
+
 def test_long_data_and_short_step_are_refused() -> None:
     with pytest.raises(InputError, match=r"x: image 2x2 mono8: data: expected .* = 4 bytes, got 5"):
-        decode_image(bytes(5), height=2, width=2, encoding="mono8", step=2,
-                     is_bigendian=False, where="x")  # fmt: skip
+        decode_image(_fields(bytes(5), height=2, width=2, encoding="mono8", step=2), where="x")
     with pytest.raises(InputError, match=r"x: image 2x2 bgr8: step: expected >= 6 bytes"):
-        decode_image(bytes(8), height=2, width=2, encoding="bgr8", step=4,
-                     is_bigendian=False, where="x")  # fmt: skip
+        decode_image(_fields(bytes(8), height=2, width=2, encoding="bgr8", step=4), where="x")
 
 
 def test_unpadded_mono8_is_a_view_of_the_data() -> None:
-    data = bytes(range(6))
-    frame = decode_image(data, height=2, width=3, encoding="MONO8", step=3,
-                         is_bigendian=False, where="x")  # fmt: skip
+    message = _fields(bytes(range(6)), height=2, width=3, encoding="MONO8", step=3)
+    frame = decode_image(message, where="x")
     assert frame.tolist() == [[0, 1, 2], [3, 4, 5]]
     assert not frame.flags.writeable
 

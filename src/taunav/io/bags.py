@@ -653,22 +653,6 @@ def _choose_topic(path: Path, topics: dict[str, str], topic: str | None) -> str:
     raise InputError(msg)
 
 
-def _frame_from_image(message: Any, *, where: str) -> UInt8Image:
-    return decode_image(
-        message.data,
-        height=int(message.height),
-        width=int(message.width),
-        encoding=str(message.encoding),
-        step=int(message.step),
-        is_bigendian=bool(message.is_bigendian),
-        where=where,
-    )
-
-
-def _frame_from_compressed(message: Any, *, where: str) -> UInt8Image:
-    return decode_compressed(message.data, format_name=str(message.format), where=where)
-
-
 def _stamp_s(message: Any, bag_ns: int) -> float:
     stamp = message.header.stamp
     stamp_ns = int(stamp.sec) * _NS_PER_S + int(stamp.nanosec)
@@ -713,9 +697,9 @@ def _iter_frames(source: Path, topic: str) -> Iterator[tuple[float, UInt8Image]]
                 where = f"{source}: {topic} message {index}"
                 message = reader.deserialize(raw, connection.msgtype)
                 if connection.msgtype == _COMPRESSED:
-                    frame = _frame_from_compressed(message, where=where)
+                    frame = decode_compressed(message, where=where)
                 else:
-                    frame = _frame_from_image(message, where=where)
+                    frame = decode_image(message, where=where)
                 yield _stamp_s(message, bag_ns), frame
                 index += 1
         except InputError:

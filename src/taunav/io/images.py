@@ -22,7 +22,7 @@ rounds; and it is one more dependency for about twenty lines of numpy and OpenCV
 
 from __future__ import annotations
 
-from typing import Final
+from typing import Final, Protocol
 
 import cv2
 import numpy as np
@@ -30,7 +30,13 @@ import numpy.typing as npt
 
 from taunav.errors import InputError
 
-__all__ = ["SUPPORTED_ENCODINGS", "decode_compressed", "decode_image"]
+__all__ = [
+    "SUPPORTED_ENCODINGS",
+    "CompressedFields",
+    "ImageFields",
+    "decode_compressed",
+    "decode_image",
+]
 
 UInt8Image = npt.NDArray[np.uint8]
 
@@ -53,31 +59,60 @@ SUPPORTED_ENCODINGS: Final = ("mono8", "mono16", "bgr8", "rgb8", "bgra8", "rgba8
                               "16UC1")  # fmt: skip
 
 
+class ImageFields(Protocol):
+    """The fields of a sensor_msgs/Image: a live message's copy or a bag's deserialized one."""
+
+    @property
+    def height(self) -> int:
+        """Rows."""
+
+    @property
+    def width(self) -> int:
+        """Columns."""
+
+    @property
+    def encoding(self) -> str:
+        """sensor_msgs encoding name."""
+
+    @property
+    def step(self) -> int:
+        """Bytes per row."""
+
+    @property
+    def is_bigendian(self) -> bool | int:
+        """Byte order of 16-bit encodings."""
+
+    @property
+    def data(self) -> bytes | npt.NDArray[np.generic]:
+        """``step * height`` bytes, row-major."""
+
+
+class CompressedFields(Protocol):
+    """The fields of a sensor_msgs/CompressedImage."""
+
+    @property
+    def format(self) -> str:
+        """Compression, e.g. ``jpeg`` or ``png``."""
+
+    @property
+    def data(self) -> bytes | npt.NDArray[np.generic]:
+        """The compressed bytes."""
+
+
 def _bytes_of(data: bytes | npt.NDArray[np.generic]) -> npt.NDArray[np.uint8]:
     if isinstance(data, np.ndarray):  # rosbags deserializes uint8[] as a numpy array
         return np.ascontiguousarray(data, dtype=np.uint8).reshape(-1)
     return np.frombuffer(data, dtype=np.uint8)
 
 
-def decode_image(
-    data: bytes | npt.NDArray[np.generic],
-    *,
-    height: int,
-    width: int,
-    encoding: str,
-    step: int,
-    is_bigendian: bool,
-    where: str,
-) -> UInt8Image:
-    """The frame of a sensor_msgs/Image, given its fields, as 8-bit gray.
+def decode_image(msg: ImageFields, *, where: str) -> UInt8Image:
+    """The frame of a sensor_msgs/Image as 8-bit gray.
 
     Args:
-        data: The ``data`` field: ``step * height`` bytes, row-major.
-        height: Rows.
-        width: Columns.
-        encoding: sensor_msgs encoding name (one of :data:`SUPPORTED_ENCODINGS`, any case).
-        step: Bytes per row, at least ``width`` x bytes per pixel.
-        is_bigendian: Byte order of 16-bit encodings.
+        msg: The message (any object with its fields): ``data`` holds ``step * height`` bytes,
+            row-major; ``encoding`` is one of :data:`SUPPORTED_ENCODINGS` (any case); ``step``
+            is at least ``width`` x bytes per pixel; ``is_bigendian`` is the byte order of
+            16-bit encodings.
         where: What to name in errors: the topic and message, or the message type.
 
     Returns:
@@ -88,32 +123,34 @@ def decode_image(
             a row, or data that is not exactly ``step * height`` bytes (expected and actual
             byte counts named).
     """
+    encoding = str(msg.encoding)
+    height, width, step = int(msg.height), int(msg.width), int(msg.step)
     key = encoding.strip().lower()
     if key not in _ENCODINGS:
-        msg = (
+        text = (
             f"{where}: image encoding {encoding!r} is not supported; expected one of "
             f"{', '.join(SUPPORTED_ENCODINGS)}"
         )
-        raise InputError(msg)
+        raise InputError(text)
     channels, depth, code = _ENCODINGS[key]
     row_bytes = width * channels * depth
     image = f"{where}: image {width}x{height} {encoding}"
     if height <= 0 or width <= 0:
-        msg = f"{image}: expected a positive size"
-        raise InputError(msg)
+        text = f"{image}: expected a positive size"
+        raise InputError(text)
     if step < row_bytes:
-        msg = f"{image}: step: expected >= {row_bytes} bytes (one row), got {step}"
-        raise InputError(msg)
-    raw = _bytes_of(data)
+        text = f"{image}: step: expected >= {row_bytes} bytes (one row), got {step}"
+        raise InputError(text)
+    raw = _bytes_of(msg.data)
     if raw.size != step * height:
-        msg = (
+        text = (
             f"{image}: data: expected step x height = {step} x {height} = {step * height} "
             f"bytes, got {raw.size}"
         )
-        raise InputError(msg)
+        raise InputError(text)
     rows = raw.reshape(height, step)[:, :row_bytes]
     if depth == 2:
-        order = ">" if is_bigendian else "<"
+        order = ">" if msg.is_bigendian else "<"
         values = np.ascontiguousarray(rows).view(f"{order}u2").reshape(height, width)
         scaled = (values.astype(np.uint32) * 255 + 32767) // 65535  # rounded, fixed scale
         return scaled.astype(np.uint8)
@@ -123,15 +160,12 @@ def decode_image(
     return np.asarray(cv2.cvtColor(np.ascontiguousarray(pixels), code), dtype=np.uint8)
 
 
-def decode_compressed(
-    data: bytes | npt.NDArray[np.generic], *, format_name: str, where: str
-) -> UInt8Image:
+def decode_compressed(msg: CompressedFields, *, where: str) -> UInt8Image:
     """The frame of a sensor_msgs/CompressedImage (JPEG, PNG, ...) as 8-bit gray.
 
     Args:
-        data: The compressed bytes.
-        format_name: The message's ``format`` field (named in errors; OpenCV reads the data's own
-            signature).
+        msg: The message (any object with its ``format`` and ``data`` fields; OpenCV reads the
+            data's own signature, ``format`` is only named in errors).
         where: What to name in errors: the topic and message, or the message type.
 
     Returns:
@@ -140,9 +174,11 @@ def decode_compressed(
     Raises:
         InputError: If OpenCV cannot decode the data.
     """
-    raw = _bytes_of(data)
+    raw = _bytes_of(msg.data)
     frame = cv2.imdecode(raw, cv2.IMREAD_GRAYSCALE) if raw.size else None
     if frame is None:
-        msg = f"{where}: compressed image ({format_name!r}, {raw.size} bytes): cannot be decoded"
-        raise InputError(msg)
+        msg_text = (
+            f"{where}: compressed image ({msg.format!r}, {raw.size} bytes): cannot be decoded"
+        )
+        raise InputError(msg_text)
     return np.asarray(frame, dtype=np.uint8)

@@ -192,15 +192,7 @@ def image_to_array(msg: ImageData, *, where: str = "sensor_msgs/Image") -> UInt8
     if not isinstance(given, ImageData):
         msg_text = f"image_to_array: expected an ImageData, got {type(given).__name__}"
         raise InputError(msg_text)
-    return decode_image(
-        msg.data,
-        height=msg.height,
-        width=msg.width,
-        encoding=msg.encoding,
-        step=msg.step,
-        is_bigendian=msg.is_bigendian,
-        where=where,
-    )
+    return decode_image(msg, where=where)
 
 
 def compressed_to_array(
@@ -222,7 +214,7 @@ def compressed_to_array(
     if not isinstance(given, CompressedImageData):
         text = f"compressed_to_array: expected a CompressedImageData, got {type(given).__name__}"
         raise InputError(text)
-    return decode_compressed(msg.data, format_name=msg.format, where=where)
+    return decode_compressed(msg, where=where)
 
 
 def array_to_image(

@@ -23,7 +23,7 @@ import numpy as np
 
 from taunav.errors import InputError
 from taunav.types import FlowField
-from taunav.yamlio import load_yaml_text
+from taunav.yamlio import load_yaml_text, read_text_file
 
 if TYPE_CHECKING:
     import os
@@ -277,12 +277,7 @@ def load_intrinsics_yaml(path: str | os.PathLike[str]) -> CameraIntrinsics:
             absent or malformed.
     """
     file = Path(path)
-    try:
-        text = file.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else exc
-        msg = f"{file}: cannot read the camera calibration ({reason})"
-        raise InputError(msg) from None
+    text = read_text_file(file, error=InputError, what="camera calibration")
     if text.lstrip().startswith("%YAML:") or "!!opencv-matrix" in text:
         return _read_opencv_yaml(file)
     data = load_yaml_text(text, source=str(file), error=InputError)
