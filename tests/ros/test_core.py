@@ -15,9 +15,10 @@ import taunav.sim
 from taunav import InputError, RoiTaus
 from taunav.control.config import ControllerConfig
 from taunav.control.scene import Scene
-from taunav.control.spa import Phase, SpaController
+from taunav.control.spa import Phase
 from taunav.experiments.episode import run_config
-from taunav.perception import FeatureTracker, RoiLayout, TauAccumulator
+from taunav.perception import FrameSamples, LayoutPreset, RoiLayout
+from taunav.pipeline import Pipeline
 from taunav.ros.core import (
     TOPICS,
     CameraIntrinsics,
@@ -35,7 +36,9 @@ from taunav.ros.core import (
     array_to_image,
     taus_to_wire,
 )
+from taunav.ros.nodes import pipeline_config
 from taunav.sim.camera import CameraConfig
+from taunav.types import REGION_NAMES
 
 NAN = math.nan
 HZ = 30.0
@@ -65,8 +68,23 @@ def image(frame: np.ndarray, k: int, *, hz: float = HZ) -> ImageData:
     return array_to_image(frame, stamp_s=100.0 + k / hz, frame_id="front_camera")
 
 
-def taus_msg(stamp_s: float, taus: RoiTaus = CORRIDOR) -> TauValuesData:
-    return taus_to_wire(dataclasses.replace(taus, stamp_s=stamp_s), height=H, width=W)
+def taus_msg(
+    stamp_s: float, taus: RoiTaus = CORRIDOR, *, per_region: int = 12, dt_s: float = 1 / HZ
+) -> TauValuesData:
+    # Each valid region carries `per_region` features all of its tau: after the 15 % trim
+    # (int(0.15 * 12) = 1 at each end) 10 remain, so the frame's own taus are exact, and so is
+    # the trimmed mean pooled over any number of such frames.
+    names = RoiLayout.reference().names
+    values = dict(zip(REGION_NAMES, taus.as_array(), strict=True))
+    samples = FrameSamples(
+        names,
+        tuple(np.full(0 if math.isnan(values[n]) else per_region, values[n]) for n in names),
+        stamp_s=stamp_s,
+        dt_s=dt_s,
+    )
+    return taus_to_wire(
+        dataclasses.replace(taus, stamp_s=stamp_s), height=H, width=W, samples=samples
+    )
 
 
 def test_topics_are_the_contract() -> None:
@@ -242,7 +260,7 @@ def test_tau_core_bad_messages() -> None:
     assert core.on_flow(good) is None  # repeated stamp
     assert core.on_camera_info(height=H, width=W, k=[0.0] * 9, d=[]) is False
     assert "not calibrated" in log[-1]
-    assert core.principal_point_px(width=W, height=H) is None  # still the image centre
+    assert core.principal_point_px(width=W, height=H) == ((W - 1) / 2, (H - 1) / 2)  # centre
 
 
 def test_tau_core_fixed_principal_point() -> None:
@@ -325,17 +343,36 @@ def test_controller_safety_timer() -> None:
     assert "not a finite time" in log[-1]
 
 
-def test_controller_min_region_frames() -> None:
-    # The left region is valid in 1 of 12 pooled frames: with node.min_region_frames = 6 it is
-    # missing at the perceive step, the outer pair alone steers (0.2 (0.75 - 0.25) = 0.1).
-    core = ControllerCore(min_region_frames=6)
+@pytest.mark.parametrize(("left_features", "left_valid"), [(12, True), (9, False)])
+def test_controller_pools_features_not_frames(left_features: int, left_valid: bool) -> None:
+    # The left region has features in 1 of the 12 pooled frames. The pool counts features:
+    # 12 leave 10 after the 15 % trim (>= tau.min_count = 10), so the left tau counts and the
+    # perceive step balances both pairs (0.2 rad/s); 9 leave 9: the left tau is missing and
+    # the outer pair alone steers: 0.2 (0.75 - 0.25) = 0.1 rad/s.
+    core = ControllerCore()
     sparse = dataclasses.replace(CORRIDOR, left=NAN)
-    twists = [core.on_taus(taus_msg(k / HZ, CORRIDOR if k == 5 else sparse)) for k in range(13)]
+    twists = []
+    for k in range(13):
+        if k == 5:
+            left = taus_msg(k / HZ, per_region=left_features)
+            twists.append(core.on_taus(left))
+        else:
+            twists.append(core.on_taus(taus_msg(k / HZ, sparse)))
     output = core.last_output
     assert output is not None
     assert output.roi_taus is not None
-    assert math.isnan(output.roi_taus.left)
-    assert twists[12].angular_z == pytest.approx(0.1)
+    assert math.isnan(output.roi_taus.left) is not left_valid
+    assert twists[12].angular_z == pytest.approx(0.2 if left_valid else 0.1)
+
+
+def test_controller_drops_samples_of_another_layout() -> None:
+    log = Log()
+    core = ControllerCore(log=log)
+    eight = RoiLayout.preset(LayoutPreset.EIGHT)
+    samples = FrameSamples(eight.names, tuple(np.full(12, 1.0) for _ in eight.names), 0.0, 0.1)
+    message = taus_to_wire(RoiTaus.missing(), height=H, width=W, samples=samples)
+    core.on_taus(message)
+    assert "set the same layout on both nodes" in log[-1]
 
 
 def test_controller_parameter_change_at_run_time() -> None:
@@ -355,22 +392,20 @@ SMALL = CameraConfig(width_px=188, height_px=120, rate_hz=30.0)
 
 
 def test_combined_matches_the_episode_pipeline_in_closed_loop() -> None:
-    # The combined node drives the simulated corridor; the same frames through the pipeline of
-    # taunav.experiments.episode (FeatureTracker -> TauAccumulator -> SpaController) give the
-    # same commands, except the first: the node does not move before it has flow.
+    # The combined node drives the simulated corridor; the same frames through the pipeline
+    # that taunav run drives (taunav.pipeline.Pipeline) give the same commands, except the
+    # first: the node does not move before it has flow.
     config = run_config({"camera.width_px": 188, "camera.height_px": 120, "camera.rate_hz": 30})
     env = taunav.sim.make("corridor", camera=SMALL)
     obs, info = env.reset(seed=0)
     start_y_m = float(info["pose"].y_m)
     core = CombinedCore(run_config=config)
-    tracker = FeatureTracker(config=config.perception)
-    pool = TauAccumulator(config=config.tau, principal_point_px=(94.0, 60.0))
-    reference = SpaController(config.controller(), accumulator=pool, speed_mps=0.5)
+    reference = Pipeline(pipeline_config(config))
     modes = set()
     for k in range(240):  # 8 s
         stamp_s = float(info["stamp_s"])
         out = core.on_image(array_to_image(obs, stamp_s=stamp_s))
-        expected = reference.step(tracker.update(obs, stamp_s), stamp_s).command
+        expected = reference.step(obs, stamp_s).output.command
         if k == 0:
             assert out.twist == TwistData.stop()
             assert out.flow is None
@@ -404,8 +439,8 @@ def test_combined_debug_image_and_intrinsics() -> None:
     )
     assert debug.stamp_s == pytest.approx(100.0 + 2 / HZ)
     assert len(debug.data) == 188 * 120 * 3
-    # The camera rule (W / 2, H / 2) until intrinsics are known, then theirs.
-    assert core.principal_point_px(width=188, height=120) == (94.0, 60.0)
+    # The image centre ((W - 1) / 2, (H - 1) / 2) until intrinsics are known, then theirs.
+    assert core.principal_point_px(width=188, height=120) == (93.5, 59.5)
     core.set_intrinsics(CameraIntrinsics(width=188, height=120, fx=90, fy=90, cx=80.0, cy=50.0))
     assert core.principal_point_px(width=188, height=120) == (80.0, 50.0)
     assert core.on_image(image(shifted(scene, 3), 3)).accepted

@@ -4,13 +4,15 @@ from __future__ import annotations
 
 import re
 
+import numpy as np
 import pytest
 from rosbags.typesys import Stores, get_typestore
 
 from taunav import InputError
 from taunav.ros.msgdefs import MSG_NAMES, MSG_PACKAGE, msg_text, msg_type, rosbags_types
 
-# DESIGN.md section 6 (contract), in order.
+# DESIGN.md section 6 (contract), in order; TauValues then has taunav's additions (the samples
+# the Controller pools: the one pooling rule, taunav.pipeline.stages).
 FIELDS = {
     "OpticalFlow": [
         ("std_msgs/Header", "header"), ("uint32", "height"), ("uint32", "width"),
@@ -21,6 +23,8 @@ FIELDS = {
         ("std_msgs/Header", "header"), ("uint32", "height"), ("uint32", "width"),
         ("float32", "tau_fl"), ("float32", "tau_fr"), ("float32", "tau_l"), ("float32", "tau_r"),
         ("float32", "tau_c"),
+        ("float32", "dt"), ("string[]", "regions"), ("uint32[]", "counts"),
+        ("float32[]", "samples"),
     ],
 }  # fmt: skip
 
@@ -56,12 +60,15 @@ def test_rosbags_round_trip_of_both_messages() -> None:
     header = store.types["std_msgs/msg/Header"](stamp=time, frame_id="cam")
     taus = store.types["taunav_msgs/msg/TauValues"](
         header=header, height=480, width=752, tau_fl=1.0, tau_fr=-1.0, tau_l=2.0, tau_r=3.0,
-        tau_c=4.0,
+        tau_c=4.0, dt=0.0625, regions=["left", "right"],
+        counts=np.array([2, 1], dtype=np.uint32), samples=np.array([1.5, 2.5, 0.5], np.float32),
     )  # fmt: skip
     back = store.deserialize_cdr(
         store.serialize_cdr(taus, "taunav_msgs/msg/TauValues"), "taunav_msgs/msg/TauValues"
     )
     assert (back.tau_fl, back.tau_fr, back.header.frame_id) == (1.0, -1.0, "cam")
+    assert (back.dt, back.regions, back.counts.tolist()) == (0.0625, ["left", "right"], [2, 1])
+    assert back.samples.tolist() == [1.5, 2.5, 0.5]
 
 
 def test_comments_do_not_declare_fields() -> None:

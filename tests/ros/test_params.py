@@ -36,8 +36,8 @@ def test_every_node_has_its_sections() -> None:
     )
     controller = names("controller")
     assert {"spa.alpha_s", "spa.beta_s", "spa.enabled", "robot.speed_mps"} <= controller
-    assert "node.min_region_frames" in controller
-    assert not any(n.startswith(("perception.", "tau.")) for n in controller)
+    assert {"layout", "tau.min_count", "tau.trim_fraction"} <= controller
+    assert not any(n.startswith(("perception.", "node.")) for n in controller)
     combined = names("combined")
     assert names("optical_flow") <= combined
     assert {"spa.alpha_s", "tau.min_count", "robot.speed_mps", "node.undistort"} <= combined
@@ -90,8 +90,8 @@ def test_apply_takes_effect() -> None:
     assert core.config.spa.beta_s == 0.5
     assert core.speed_mps == 1.0
     assert parameter_values(core)["spa.alpha_s"] == 0.8
-    apply_parameters(core, {"node.min_region_frames": 3, "obstacle.default_side": "right"})
-    assert core.options.min_region_frames == 3
+    apply_parameters(core, {"tau.min_count": 3, "obstacle.default_side": "right"})
+    assert core.run_config.tau.min_count == 3
 
 
 def test_apply_enum_and_array_values() -> None:
@@ -114,7 +114,7 @@ def test_apply_enum_and_array_values() -> None:
         ({"perception.mode": "fast"}, "thesis, tracked"),
         ({"robot.speed_mps": 5.0}, "speed_mps"),
         ({"spa.enabled": "maybe"}, "true or false"),
-        ({"node.min_region_frames": 0}, "min_region_frames"),
+        ({"tau.min_count": 0}, "min_count"),
         ({"spa.min_frames": 2.5}, "integer"),
     ],
 )

@@ -32,6 +32,7 @@ taunav_tau:
     min_count: 10  # A region needs at least this many samples left after trimming, else its tau is missing (NaN). >= 1.
     trim_fraction: 0.15  # Fraction of the sorted samples dropped at each end: int(f * n) values at the low and at the high end (Listing 5.1). In [0, 0.5).
 taunav_controller:
+  layout: reference  # Region layout preset.
   tick_hz: 10.0  # rate of the lost-perception check (stop when no valid taus), Hz
   laws:
     c_max_s: 20.0  # Upper clamp of a TAU_AT_SWITCH set-point, seconds, >= c_min_s.
@@ -46,8 +47,6 @@ taunav_controller:
     reference_speed_mps: 0.5  # Speed the gains, the yaw-rate saturation and the set-point are given for, m/s, >= 0; 0 = use them as given at any speed. At a commanded speed v, at_speed multiplies kf, km, kf_turn, km_turn, k_single_wall, yaw_rate_max_radps (and the obstacle offset's rate and gain) by v / v_ref and divides c_single_wall_s and the scene's imbalance thresholds by it. Why linear in v: a tau difference is a distance difference over v, so u = k (tau_a - tau_b) turns k / v per metre of imbalance; with alpha and beta fixed in seconds, the heading correction each Sense-Perceive-Act cycle makes for a given heading error is then the same at every speed, and so are the turning radius at saturation (0.5 m) and the Single Wall distance. Without it the default gains limit-cycled at 0.3 m/s (saturated +-1 rad/s on alternate cycles) and turned too late at 1 m/s.
     speed_max_mps: 2.0  # Forward speed saturation, m/s, >= 0 (Jackal: 2 m/s).
     yaw_rate_max_radps: 1.0  # Yaw rate saturation, rad/s, > 0 (reference: 1 rad/s).
-  node:
-    min_region_frames: 1  # Controller node: a region's pooled tau is missing when fewer than this many TauValues of the sense phase had it (>= 1).
   obstacle:
     default_side: left  # Side to offset to when the side taus do not tell which has more room.
     emergency_centre_tau_s: 0.6  # Obstacle with a centre tau at or below this: stop (latched until reset), seconds, >= 0.
@@ -83,6 +82,12 @@ taunav_controller:
     enabled: true  # True = Sense-Perceive-Act; False = continuous mode (perceive every frame on a sliding window and act at once), for comparison.
     min_frames: 1  # Fewest pooled flow fields for a perceive step to trust its taus; fewer and every region counts as missing. Integer >= 1.
     settle_s: 0.0  # Seconds at the start of each sense phase whose flow is not pooled, >= 0 and < alpha_s: residual rotation after the act phase corrupts the first taus (5.2). A frame whose flow interval reaches back into the act phase is never pooled.
+  tau:
+    early_trim_fraction: 0.3  # Trim fraction of the early samples, in [0, 0.5).
+    early_window_s: 0.0  # Samples whose frame stamp lies less than this after the first frame of the window are trimmed with early_trim_fraction instead (thesis 5.2: taus at the start of the sense phase still carry rotation). 0 disables it. >= 0.
+    feature_position: current  # Where each feature's p is measured: CURRENT (thesis) or PREVIOUS frame (see FeaturePosition).
+    min_count: 10  # A region needs at least this many samples left after trimming, else its tau is missing (NaN). >= 1.
+    trim_fraction: 0.15  # Fraction of the sorted samples dropped at each end: int(f * n) values at the low and at the high end (Listing 5.1). In [0, 0.5).
 taunav_combined:
   image_transport: raw  # raw: sensor_msgs/Image; compressed: <image>/compressed
   layout: reference  # Region layout preset.

@@ -86,8 +86,13 @@
       pass_s: 2.0
     robot:
       speed_mps: 0.5
-    node:
-      min_region_frames: 1
+    tau:
+      early_trim_fraction: 0.3
+      early_window_s: 0.0
+      feature_position: current
+      min_count: 10
+      trim_fraction: 0.15
+    layout: reference
     ros:
       tick_hz: 10.0
       cmd_vel_stamped: false

@@ -40,8 +40,6 @@ from dataclasses import dataclass
 from enum import Enum
 from typing import TYPE_CHECKING, Any, Final, Protocol
 
-import numpy as np
-
 from taunav.control.config import ControllerConfig, LawsConfig, SingleWallSetpoint, at_speed
 from taunav.control.laws import (
     TAU_LIMIT_S,
@@ -61,7 +59,7 @@ from taunav.control.obstacle import (
 )
 from taunav.control.scene import Scene, SceneState, scene_applicable, update_scene
 from taunav.errors import ConfigError, InputError
-from taunav.types import REGION_NAMES, Command, RoiTaus
+from taunav.types import Command, RoiTaus
 
 if TYPE_CHECKING:
     from taunav.types import FlowField
@@ -71,8 +69,6 @@ __all__ = [
     "ControlOutput",
     "Phase",
     "PooledSample",
-    "RoiTausPool",
-    "RoiTausSample",
     "SpaController",
     "TauPool",
     "choose_yaw_rate",
@@ -81,15 +77,17 @@ __all__ = [
 #: Forward speed when the caller gives none, m/s (thesis 3.2.1).
 DEFAULT_SPEED_MPS: Final = 0.5
 
-#: Stamps are floats (k / 60 is not exact): a phase ends this close to its length.
-_TIME_EPS_S: Final = 1.0e-9
+#: Stamps are floats (k / 60 is not exact) and a flow interval crosses the wire as float32
+#: (OpticalFlow.dt: up to ~2e-9 s off at 30 Hz): a phase ends, and a field counts as inside
+#: it, this close to its bound. Frames are milliseconds apart, so nothing else is this close.
+_TIME_EPS_S: Final = 1.0e-6
 
 
 class PooledSample(Protocol):
     """What the controller pools: a measurement over the interval ``(stamp - dt_s, stamp]``.
 
-    A :class:`~taunav.types.FlowField` (one frame pair) or a :class:`RoiTausSample` (the region
-    taus of one frame, e.g. a TauValues message).
+    A :class:`~taunav.types.FlowField` (one frame pair) or the
+    :class:`~taunav.perception.FrameSamples` of one (e.g. from a TauValues message).
     """
 
     @property
@@ -100,8 +98,9 @@ class PooledSample(Protocol):
 class TauPool(Protocol):
     """What the controller needs of a tau accumulator.
 
-    ``taunav.perception.TauAccumulator`` pools FlowFields (per-feature taus, one trimmed mean
-    per region at the end); :class:`RoiTausPool` pools per-frame region taus.
+    ``taunav.perception.TauAccumulator`` pools FlowFields or their FrameSamples (per-feature
+    taus, one trimmed mean per region at the end): the one pooling rule of
+    :mod:`taunav.pipeline.stages`.
     """
 
     def add(self, field: Any) -> None:  # Any: each pool takes its own sample type
@@ -116,111 +115,6 @@ class TauPool(Protocol):
     @property
     def n_frames(self) -> int:
         """Samples pooled since the last reset."""
-
-
-@dataclass(frozen=True)
-class RoiTausSample:
-    """The region taus of one frame and the interval they measured (input of RoiTausPool).
-
-    Attributes:
-        taus: Region taus of the frame, seconds, NaN = missing.
-        dt_s: Seconds since the previous frame's taus (the interval this sample measured), > 0.
-    """
-
-    taus: RoiTaus
-    dt_s: float
-
-    def __post_init__(self) -> None:
-        given: object = self.taus
-        if not isinstance(given, RoiTaus):
-            msg = f"RoiTausSample.taus: expected a RoiTaus, got {type(given).__name__}"
-            raise InputError(msg)
-        try:
-            dt_s = float(self.dt_s)
-        except (TypeError, ValueError):
-            dt_s = math.nan
-        if not (math.isfinite(dt_s) and dt_s > 0.0):
-            msg = f"RoiTausSample.dt_s: expected a finite number of seconds > 0, got {self.dt_s!r}"
-            raise InputError(msg)
-        object.__setattr__(self, "dt_s", dt_s)
-
-    @property
-    def stamp_s(self) -> float:
-        """Stamp of the frame the taus belong to."""
-        return self.taus.stamp_s
-
-
-class RoiTausPool:
-    """Pools per-frame region taus over a sense phase: the mean of each region's valid values.
-
-    This is the pool of a controller that receives region taus rather than flow (the ROS
-    Controller node, fed TauValues messages, thesis 4.2): every pooled frame weighs the same,
-    whatever its feature count (counts do not cross the wire). A region is missing (NaN) when
-    fewer than ``min_valid_frames`` pooled frames had it.
-
-    Args:
-        min_valid_frames: Fewest frames with a valid value for a region to be reported, >= 1.
-
-    Raises:
-        ConfigError: If ``min_valid_frames`` is not an integer >= 1.
-    """
-
-    def __init__(self, *, min_valid_frames: int = 1) -> None:
-        if isinstance(min_valid_frames, bool) or not (
-            isinstance(min_valid_frames, int) and min_valid_frames >= 1
-        ):
-            msg = (
-                f"RoiTausPool min_valid_frames: expected an integer >= 1, got {min_valid_frames!r}"
-            )
-            raise ConfigError(msg)
-        self._min_valid_frames = min_valid_frames
-        self._taus: list[RoiTaus] = []
-
-    @property
-    def min_valid_frames(self) -> int:
-        """Fewest frames with a valid value for a region to be reported."""
-        return self._min_valid_frames
-
-    @property
-    def n_frames(self) -> int:
-        """Samples pooled since construction or the last :meth:`reset`."""
-        return len(self._taus)
-
-    def reset(self) -> None:
-        """Forget every sample."""
-        self._taus.clear()
-
-    def add(self, field: RoiTausSample) -> None:
-        """Pool the region taus of one frame.
-
-        Raises:
-            InputError: If ``field`` is not a RoiTausSample.
-        """
-        given: object = field
-        if not isinstance(given, RoiTausSample):
-            msg = f"RoiTausPool.add: expected a RoiTausSample, got {type(given).__name__}"
-            raise InputError(msg)
-        self._taus.append(field.taus)
-
-    def result(self) -> RoiTaus:
-        """Mean of each region over the frames that had it; ``counts`` = those frames.
-
-        Returns:
-            Seconds per region, NaN where fewer than ``min_valid_frames`` frames had a value;
-            ``stamp_s`` = the newest pooled frame's (0 when empty).
-        """
-        if not self._taus:
-            return RoiTaus.missing()
-        values = np.array([t.as_array() for t in self._taus], dtype=np.float64)
-        valid = ~np.isnan(values)
-        n_valid = valid.sum(axis=0)
-        sums = np.where(valid, values, 0.0).sum(axis=0)
-        enough = n_valid >= self._min_valid_frames
-        means = np.full(len(REGION_NAMES), math.nan)
-        means[enough] = sums[enough] / n_valid[enough]
-        fl, lt, ce, rt, fr = (int(n) for n in n_valid)
-        newest_s = self._taus[-1].stamp_s
-        return RoiTaus.from_array(means, counts=(fl, lt, ce, rt, fr), stamp_s=newest_s)
 
 
 class Phase(Enum):
@@ -406,8 +300,8 @@ class SpaController:
 
         Args:
             field: Flow between the previous and this frame (or any sample the accumulator
-                pools, e.g. a :class:`RoiTausSample` for a :class:`RoiTausPool`); None when there
-                is none (first frame, a frame the tracker could not use).
+                pools, e.g. the :class:`~taunav.perception.FrameSamples` of a TauValues); None
+                when there is none (first frame, a frame the tracker could not use).
             stamp_s: Stamp of this frame, seconds, on the clock of the robot (sim or ROS time).
 
         Returns:

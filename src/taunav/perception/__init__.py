@@ -9,7 +9,13 @@ The pipeline of thesis chapter 5 (DESIGN.md section 1): :class:`FeatureTracker` 
 
 from __future__ import annotations
 
-from taunav.perception.accumulate import TauAccumulator, region_taus_from_flow, roi_taus_from_flow
+from taunav.perception.accumulate import (
+    FrameSamples,
+    TauAccumulator,
+    frame_samples,
+    region_taus_from_flow,
+    roi_taus_from_flow,
+)
 from taunav.perception.draw import annotate_frame
 from taunav.perception.flow import (
     Detector,
@@ -45,6 +51,7 @@ __all__ = [
     "FeaturePosition",
     "FeatureTaus",
     "FeatureTracker",
+    "FrameSamples",
     "LayoutPreset",
     "LkParams",
     "Region",
@@ -58,6 +65,7 @@ __all__ = [
     "annotate_frame",
     "check_frame",
     "check_principal_point",
+    "frame_samples",
     "region_taus_from_flow",
     "roi_taus_from_flow",
     "tau_from_flow",

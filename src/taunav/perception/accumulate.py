@@ -16,21 +16,115 @@ import numpy as np
 
 from taunav.errors import InputError
 from taunav.perception.roi import RegionTaus, RoiLayout, TauFilterConfig, trim_sorted
-from taunav.perception.tau import check_principal_point, tau_from_flow
+from taunav.perception.tau import FeaturePosition, check_principal_point, tau_from_flow
 from taunav.types import FloatArray, FlowField
 
 if TYPE_CHECKING:
     from taunav.types import RoiTaus
 
-__all__ = ["TauAccumulator", "region_taus_from_flow", "roi_taus_from_flow"]
+__all__ = [
+    "FrameSamples",
+    "TauAccumulator",
+    "frame_samples",
+    "region_taus_from_flow",
+    "roi_taus_from_flow",
+]
 
 
 @dataclass(frozen=True)
-class _FrameSamples:
+class FrameSamples:
+    """The per-feature taus of one frame pair, region by region: what a sense phase pools.
+
+    The seam between tau computation and control: the Tau Computation node sends these on the
+    wire (TauValues' ``counts`` and ``samples``), so a controller in another process pools
+    exactly what an in-process one pools.
+
+    Attributes:
+        names: Region names, layout order.
+        taus_s: One 1-D float array per region (layout order), the taus of the features in
+            that region, seconds, finite and >= 0, in feature order.
+        stamp_s: Stamp of the frame, seconds.
+        dt_s: The interval the flow measured, ``(stamp_s - dt_s, stamp_s]``, seconds, > 0.
+        n_dropped: Features whose tau was undefined (zero or non-finite flow).
+        n_outside: Features with a tau that no region holds.
+    """
+
+    names: tuple[str, ...]
+    taus_s: tuple[FloatArray, ...]
     stamp_s: float
-    taus_s: tuple[FloatArray, ...]  # one array per region, layout order
-    n_dropped: int
-    n_outside: int
+    dt_s: float
+    n_dropped: int = 0
+    n_outside: int = 0
+
+    def __post_init__(self) -> None:
+        if len(self.names) != len(self.taus_s):
+            msg = (
+                f"FrameSamples: {len(self.names)} region names but {len(self.taus_s)} sample arrays"
+            )
+            raise InputError(msg)
+        arrays = []
+        for name, values in zip(self.names, self.taus_s, strict=True):
+            array = np.asarray(values, dtype=np.float64).reshape(-1)
+            if array.size and not (np.isfinite(array).all() and (array >= 0.0).all()):
+                msg = f"FrameSamples.taus_s[{name!r}]: expected finite taus >= 0"
+                raise InputError(msg)
+            array.setflags(write=False)
+            arrays.append(array)
+        object.__setattr__(self, "taus_s", tuple(arrays))
+        if not (math.isfinite(self.dt_s) and self.dt_s > 0.0):
+            msg = f"FrameSamples.dt_s: expected a finite value > 0, got {self.dt_s!r}"
+            raise InputError(msg)
+
+    @property
+    def counts(self) -> tuple[int, ...]:
+        """Samples per region, layout order."""
+        return tuple(int(values.size) for values in self.taus_s)
+
+    def as_float32(self) -> FrameSamples:
+        """The same samples rounded to float32, the precision of the wire (TauValues)."""
+        rounded = tuple(values.astype(np.float32).astype(np.float64) for values in self.taus_s)
+        return FrameSamples(
+            self.names, rounded, self.stamp_s, self.dt_s, self.n_dropped, self.n_outside
+        )
+
+
+def frame_samples(
+    field: FlowField,
+    *,
+    layout: RoiLayout,
+    principal_point_px: tuple[float, float] | None = None,
+    position: FeaturePosition = FeaturePosition.CURRENT,
+) -> FrameSamples:
+    """Per-feature taus of one flow field (eq. 3.7 per feature, thesis 5.2), by region.
+
+    Args:
+        field: Sparse flow of one frame pair.
+        layout: Regions the features are assigned to.
+        principal_point_px: (cx, cy) in pixels; None = ``((W - 1) / 2, (H - 1) / 2)``.
+        position: Where each feature's p is measured (:class:`FeaturePosition`).
+
+    Raises:
+        InputError: If ``field`` is not a FlowField.
+    """
+    given: object = field
+    if not isinstance(given, FlowField):
+        msg = f"frame_samples: expected a FlowField, got {type(given).__name__}"
+        raise InputError(msg)
+    taus = tau_from_flow(field, principal_point_px=principal_point_px, position=position)
+    member = layout.membership(
+        field.x_px[taus.valid],
+        field.y_px[taus.valid],
+        width_px=field.width_px,
+        height_px=field.height_px,
+    )
+    return FrameSamples(
+        names=layout.names,
+        taus_s=tuple(taus.tau_s[row] for row in member),
+        stamp_s=float(field.stamp_s),
+        dt_s=float(field.dt_s),
+        n_dropped=taus.n_dropped,
+        n_outside=int(np.count_nonzero(~member.any(axis=0))),
+    )
 
 
 class TauAccumulator:
@@ -69,7 +163,7 @@ class TauAccumulator:
             if principal_point_px is None
             else check_principal_point(principal_point_px, width_px=1, height_px=1)
         )
-        self._frames: list[_FrameSamples] = []
+        self._frames: list[FrameSamples] = []
 
     @property
     def layout(self) -> RoiLayout:
@@ -90,32 +184,37 @@ class TauAccumulator:
         """Forget every sample (start a new sense window)."""
         self._frames.clear()
 
-    def add(self, field: FlowField) -> None:
-        """Add the per-feature taus of one flow field to the window.
+    def add(self, field: FlowField | FrameSamples) -> None:
+        """Add one frame to the window: a flow field, or its :class:`FrameSamples`.
+
+        Samples must be of this accumulator's layout (the same region names).
 
         Raises:
-            InputError: If ``field`` is not a FlowField.
+            InputError: If ``field`` is neither, or samples are of another layout.
         """
         given: object = field
-        if not isinstance(given, FlowField):
-            msg = f"TauAccumulator.add: expected a FlowField, got {type(given).__name__}"
+        if isinstance(given, FlowField):
+            samples = frame_samples(
+                given,
+                layout=self._layout,
+                principal_point_px=self._principal_point_px,
+                position=self._config.feature_position,
+            )
+        elif isinstance(given, FrameSamples):
+            if given.names != self._layout.names:
+                msg = (
+                    f"TauAccumulator.add: samples of regions {list(given.names)}, "
+                    f"the layout has {list(self._layout.names)}"
+                )
+                raise InputError(msg)
+            samples = given
+        else:
+            msg = (
+                "TauAccumulator.add: expected a FlowField or FrameSamples, "
+                f"got {type(given).__name__}"
+            )
             raise InputError(msg)
-        taus = tau_from_flow(
-            field,
-            principal_point_px=self._principal_point_px,
-            position=self._config.feature_position,
-        )
-        member = self._layout.membership(
-            field.x_px[taus.valid],
-            field.y_px[taus.valid],
-            width_px=field.width_px,
-            height_px=field.height_px,
-        )
-        per_region = tuple(taus.tau_s[row] for row in member)
-        n_outside = int(np.count_nonzero(~member.any(axis=0)))
-        self._frames.append(
-            _FrameSamples(float(field.stamp_s), per_region, taus.n_dropped, n_outside)
-        )
+        self._frames.append(samples)
 
     def result_regions(self) -> RegionTaus:
         """Trimmed mean tau of every region of the layout over the window (thesis 5.2).

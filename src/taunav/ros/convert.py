@@ -12,9 +12,10 @@ Stamps are float seconds on the clock of the message header (:func:`join_stamp`,
 
 from __future__ import annotations
 
+import itertools
 import math
-from dataclasses import dataclass
-from typing import Final
+from dataclasses import dataclass, field
+from typing import Any, Final
 
 import cv2
 import numpy as np
@@ -22,6 +23,7 @@ import numpy.typing as npt
 
 from taunav.errors import InputError
 from taunav.io.images import SUPPORTED_ENCODINGS, decode_compressed, decode_image
+from taunav.perception.accumulate import FrameSamples
 from taunav.perception.flow import check_frame
 from taunav.types import Command, FlowField, RoiTaus
 
@@ -39,6 +41,7 @@ __all__ = [
     "flow_to_wire",
     "image_to_array",
     "join_stamp",
+    "samples_from_wire",
     "split_stamp",
     "taus_from_wire",
     "taus_to_wire",
@@ -397,6 +400,12 @@ class TauValuesData:
         tau_l: Left region tau, seconds.
         tau_r: Right region tau, seconds.
         tau_c: Centre region tau, seconds.
+        dt: The interval the samples measured, seconds (the OpticalFlow's ``dt``); 0 when the
+            message carries no samples.
+        regions: Region names of ``counts``, layout order (taunav's addition).
+        counts: Per region, how many of ``samples`` are its (same length as ``regions``).
+        samples: Shape (sum(counts),) float32, the frame's per-feature taus, seconds, region
+            after region: what a Controller pools over its sense phase.
     """
 
     stamp_s: float
@@ -408,19 +417,68 @@ class TauValuesData:
     tau_l: float
     tau_r: float
     tau_c: float
+    dt: float = 0.0
+    regions: tuple[str, ...] = ()
+    counts: tuple[int, ...] = ()
+    samples: Float32Array = field(default_factory=lambda: np.zeros(0, dtype=np.float32))
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "stamp_s", _as_float("TauValuesData", "stamp_s", self.stamp_s))
         object.__setattr__(self, "frame_id", str(self.frame_id))
         for name in ("height", "width"):
             object.__setattr__(self, name, _as_int("TauValuesData", name, getattr(self, name)))
-        for name in ("tau_fl", "tau_fr", "tau_l", "tau_r", "tau_c"):
+        for name in ("tau_fl", "tau_fr", "tau_l", "tau_r", "tau_c", "dt"):
             object.__setattr__(self, name, _as_float("TauValuesData", name, getattr(self, name)))
+        regions: object = self.regions
+        if isinstance(regions, str) or not isinstance(regions, (list, tuple)):
+            msg = f"TauValuesData.regions: expected a list of names, got {regions!r}"
+            raise InputError(msg)
+        object.__setattr__(self, "regions", tuple(str(name) for name in regions))
+        counts: object = self.counts
+        if not isinstance(counts, (list, tuple, np.ndarray)):
+            msg = f"TauValuesData.counts: expected a list of integers, got {counts!r}"
+            raise InputError(msg)
+        object.__setattr__(
+            self,
+            "counts",
+            tuple(_as_int("TauValuesData", "counts", value) for value in counts),
+        )
+        object.__setattr__(self, "samples", _as_float32("TauValuesData", "samples", self.samples))
 
 
-def taus_to_wire(taus: RoiTaus, *, height: int, width: int, frame_id: str = "") -> TauValuesData:
-    """Region taus as a TauValues message (-1 for a missing region; stamp = the taus')."""
+def taus_to_wire(
+    taus: RoiTaus,
+    *,
+    height: int,
+    width: int,
+    frame_id: str = "",
+    samples: FrameSamples | None = None,
+) -> TauValuesData:
+    """Region taus as a TauValues message (-1 for a missing region; stamp = the taus').
+
+    Args:
+        taus: The frame's region taus (the contract fields).
+        height: Image rows.
+        width: Image columns.
+        frame_id: Header frame.
+        samples: The frame's per-feature taus by region (taunav's additional fields); None =
+            none (``dt`` 0, empty ``regions``, ``counts`` and ``samples``).
+    """
     wire = taus.to_wire()
+    extra: dict[str, Any] = {}
+    if samples is not None:
+        with np.errstate(over="ignore"):
+            values = (
+                np.concatenate(samples.taus_s).astype(np.float32)
+                if samples.taus_s
+                else np.zeros(0, dtype=np.float32)
+            )
+        extra = {
+            "dt": samples.dt_s,
+            "regions": samples.names,
+            "counts": samples.counts,
+            "samples": values,
+        }
     return TauValuesData(
         stamp_s=taus.stamp_s,
         frame_id=frame_id,
@@ -431,7 +489,38 @@ def taus_to_wire(taus: RoiTaus, *, height: int, width: int, frame_id: str = "") 
         tau_l=wire["tau_l"],
         tau_r=wire["tau_r"],
         tau_c=wire["tau_c"],
+        **extra,
     )
+
+
+def samples_from_wire(msg: TauValuesData) -> FrameSamples | None:
+    """The per-feature samples a TauValues message carries, or None when it carries none.
+
+    Raises:
+        InputError: If ``counts`` and ``regions`` differ in length, the counts do not add up to
+            the samples, a sample is negative or not finite, or ``dt`` is not > 0.
+    """
+    if not msg.regions and not msg.counts and msg.samples.size == 0:
+        return None
+    if len(msg.regions) != len(msg.counts):
+        text = (
+            f"TauValues: {len(msg.regions)} regions but {len(msg.counts)} counts "
+            "(expected one count per region)"
+        )
+        raise InputError(text)
+    if sum(msg.counts) != msg.samples.size:
+        text = f"TauValues: counts add up to {sum(msg.counts)}, samples hold {msg.samples.size}"
+        raise InputError(text)
+    if not (math.isfinite(msg.dt) and msg.dt > 0.0):
+        text = f"TauValues.dt: expected a finite number of seconds > 0, got {msg.dt}"
+        raise InputError(text)
+    values = msg.samples.astype(np.float64)
+    if not (np.isfinite(values).all() and (values >= 0.0).all()):
+        text = "TauValues.samples: expected finite taus >= 0"
+        raise InputError(text)
+    edges = np.cumsum((0, *msg.counts))
+    per_region = tuple(values[a:b] for a, b in itertools.pairwise(edges))
+    return FrameSamples(msg.regions, per_region, stamp_s=msg.stamp_s, dt_s=msg.dt)
 
 
 def taus_from_wire(msg: TauValuesData) -> RoiTaus:

@@ -43,14 +43,21 @@ from typing import TYPE_CHECKING, Any, Final, TypeAlias
 import cv2
 
 from taunav.control.config import ControllerConfig
-from taunav.control.spa import ControlOutput, Phase, RoiTausPool, RoiTausSample, SpaController
+from taunav.control.spa import ControlOutput, Phase
 from taunav.errors import ConfigError, InputError, TaunavError
 from taunav.experiments.episode import RunConfig
-from taunav.perception.accumulate import TauAccumulator, roi_taus_from_flow
 from taunav.perception.draw import annotate_frame
-from taunav.perception.flow import FeatureTracker, TrackerConfig
+from taunav.perception.flow import TrackerConfig
 from taunav.perception.roi import LayoutPreset, RoiLayout, TauFilterConfig
 from taunav.perception.tau import check_principal_point
+from taunav.pipeline import (
+    ControlStage,
+    FlowStage,
+    Pipeline,
+    PipelineConfig,
+    TauStage,
+    TauStageOutput,
+)
 from taunav.ros.convert import (
     CompressedImageData,
     ImageData,
@@ -63,10 +70,10 @@ from taunav.ros.convert import (
     flow_from_wire,
     flow_to_wire,
     image_to_array,
-    taus_from_wire,
+    samples_from_wire,
     taus_to_wire,
 )
-from taunav.ros.intrinsics import CameraIntrinsics, intrinsics_from_camera_info, undistort_flow
+from taunav.ros.intrinsics import CameraIntrinsics, intrinsics_from_camera_info
 from taunav.ros.params import NodeOptions
 from taunav.sim.robot import RobotConfig
 
@@ -81,6 +88,7 @@ if TYPE_CHECKING:
     #: What the cores log problems through (an adapter's logger's warn).
     LogFn: TypeAlias = Callable[[str], None]
 
+    from taunav.perception.accumulate import FrameSamples
     from taunav.types import FlowField, RoiTaus
 
 __all__ = [
@@ -235,6 +243,8 @@ class _Intrinsics:
 class OpticalFlowCore:
     """The Optical Flow node (thesis 5.1): images in, OpticalFlow messages out.
 
+    The pipeline's :class:`~taunav.pipeline.FlowStage` behind stamp checks and decoding.
+
     Args:
         config: Feature tracker options; None = defaults (parameters ``perception.*``).
         log: Where problems are reported, one line each (default: the ``taunav.ros`` logger).
@@ -252,7 +262,7 @@ class OpticalFlowCore:
         self._problems = _Problems(log)
         self._run = _run_with(perception=tracker_config)
         self._options = NodeOptions()
-        self._tracker = FeatureTracker(config=tracker_config)
+        self._flow = FlowStage(tracker_config)
         self._guard = _StampGuard()
         self._size: tuple[int, ...] | None = None
 
@@ -273,13 +283,13 @@ class OpticalFlowCore:
 
     def reconfigure(self, run_config: RunConfig, options: NodeOptions) -> None:
         """Use new parameters (see :func:`taunav.ros.params.apply_parameters`); tracks restart."""
-        tracker = FeatureTracker(config=run_config.perception)
-        self._run, self._options, self._tracker = run_config, options, tracker
+        flow = FlowStage(run_config.perception)
+        self._run, self._options, self._flow = run_config, options, flow
         self._size = None
 
     def reset(self) -> None:
         """Forget the previous frame and the stamps: the next image starts over."""
-        self._tracker.reset()
+        self._flow.reset()
         self._guard.reset()
         self._size = None
 
@@ -303,20 +313,20 @@ class OpticalFlowCore:
             return None
         if verdict is _Stamp.RESTART:
             self._log(f"optical_flow: the clock jumped back to {msg.stamp_s:.3f} s: tracks reset")
-            self._tracker.reset()
+            self._flow.reset()
         if self._size is not None and frame.shape != self._size:
             self._log(
                 f"optical_flow: image size changed from {self._size[1]}x{self._size[0]} to "
                 f"{frame.shape[1]}x{frame.shape[0]}: tracks reset"
             )
-            self._tracker.reset()
+            self._flow.reset()
         self._size = frame.shape
         self._guard.accept(msg.stamp_s)
         try:
-            field = self._tracker.update(frame, msg.stamp_s)
+            field = self._flow.update(frame, msg.stamp_s)
         except (TaunavError, cv2.error) as exc:
             self._problems.report("image", f"optical_flow: image dropped: {exc}")
-            self._tracker.reset()
+            self._flow.reset()
             return None
         self._problems.recovered()
         return None if field is None else flow_to_wire(field, frame_id=msg.frame_id)
@@ -324,6 +334,9 @@ class OpticalFlowCore:
 
 class TauCore:
     """The Tau Computation node (thesis 5.2): OpticalFlow in, TauValues (per frame) out.
+
+    The pipeline's :class:`~taunav.pipeline.TauStage`: each TauValues holds the thesis's
+    per-frame region taus and the frame's per-feature samples, which the Controller pools.
 
     Args:
         layout: Regions; None = the reference rectangles (parameter ``layout``, a preset).
@@ -358,21 +371,29 @@ class TauCore:
         self._custom_layout = None if preset is not None else chosen
         self._run = _run_with(tau=tau_config, layout=preset or LayoutPreset.REFERENCE)
         self._options = NodeOptions(undistort=undistort)
-        self._layout = chosen
         self._fixed_point = (
             None
             if principal_point_px is None
             else check_principal_point(principal_point_px, width_px=1, height_px=1)
         )
+        self._stage = self._make_stage(chosen)
         self._log = log
         self._problems = _Problems(log)
         self._intrinsics = _Intrinsics(log)
         self._guard = _StampGuard()
 
+    def _make_stage(self, layout: RoiLayout) -> TauStage:
+        return TauStage(
+            layout=layout,
+            config=self._run.tau,
+            principal_point_px=self._fixed_point,
+            undistort=self._options.undistort,
+        )
+
     @property
     def layout(self) -> RoiLayout:
         """The regions in use."""
-        return self._layout
+        return self._stage.layout
 
     @property
     def config(self) -> TauFilterConfig:
@@ -396,10 +417,13 @@ class TauCore:
 
     def reconfigure(self, run_config: RunConfig, options: NodeOptions) -> None:
         """Use new parameters; a new ``layout`` preset replaces a custom layout."""
+        layout = self._stage.layout
         if run_config.layout is not self._run.layout or self._custom_layout is None:
-            self._layout = RoiLayout.preset(run_config.layout)
+            layout = RoiLayout.preset(run_config.layout)
             self._custom_layout = None
         self._run, self._options = run_config, options
+        self._stage = self._make_stage(layout)
+        self._stage.set_intrinsics(self._intrinsics.camera)
 
     def set_intrinsics(self, intrinsics: CameraIntrinsics) -> None:
         """Measure tau from the calibrated principal point (scaled if the images differ in size).
@@ -408,22 +432,23 @@ class TauCore:
             InputError: If ``intrinsics`` is not a CameraIntrinsics.
         """
         self._intrinsics.set(intrinsics)
+        self._stage.set_intrinsics(self._intrinsics.camera)
 
     def on_camera_info(
         self, *, height: int, width: int, k: Sequence[float], d: Sequence[float]
     ) -> bool:
         """Take the intrinsics of a sensor_msgs/CameraInfo; logs and returns False if unusable."""
         try:
-            self._intrinsics.set(intrinsics_from_camera_info(height, width, k, d))
+            self.set_intrinsics(intrinsics_from_camera_info(height, width, k, d))
         except InputError as exc:
             self._problems.report("camera_info", f"tau_computation: CameraInfo ignored: {exc}")
             return False
         return True
 
-    def principal_point_px(self, *, width: int, height: int) -> tuple[float, float] | None:
-        """The (cx, cy) tau is measured from for images of this size; None = image centre."""
-        point = self._intrinsics.principal_point(width, height)
-        return self._fixed_point if point is None else point
+    def principal_point_px(self, *, width: int, height: int) -> tuple[float, float]:
+        """The (cx, cy) tau is measured from for images of this size (TauStage's rule)."""
+        self._intrinsics.principal_point(width, height)  # logs a size mismatch once
+        return self._stage.principal_point_px(width=width, height=height)
 
     def on_flow(self, msg: OpticalFlowData) -> TauValuesData | None:
         """Region taus of one frame (thesis 5.2), or None for an unusable message (logged)."""
@@ -438,22 +463,20 @@ class TauCore:
                            self._guard.last_s)  # fmt: skip
             return None
         self._guard.accept(field.stamp_s)
-        taus = _frame_taus(self, _undistorted(self, field))
+        self.principal_point_px(width=field.width_px, height=field.height_px)
+        out = self._stage.update(field)
         self._problems.recovered()
-        return taus_to_wire(taus, height=msg.height, width=msg.width, frame_id=msg.frame_id)
+        return _taus_message(out, height=msg.height, width=msg.width, frame_id=msg.frame_id)
 
 
-def _undistorted(core: TauCore | CombinedCore, field: FlowField) -> FlowField:
-    camera = core.intrinsics
-    if core.options.undistort and camera is not None:
-        return undistort_flow(field, camera)
-    return field
-
-
-def _frame_taus(core: TauCore | CombinedCore, field: FlowField) -> RoiTaus:
-    point = core.principal_point_px(width=field.width_px, height=field.height_px)
-    return roi_taus_from_flow(
-        field, layout=core.layout, config=core.run_config.tau, principal_point_px=point
+def _taus_message(out: TauStageOutput, *, height: int, width: int, frame_id: str) -> TauValuesData:
+    """The TauValues of one frame: per-frame region taus and the per-feature samples."""
+    return taus_to_wire(
+        out.frame_taus.to_roi_taus(),
+        height=height,
+        width=width,
+        frame_id=frame_id,
+        samples=out.samples,
     )
 
 
@@ -504,17 +527,19 @@ class _Watchdog:
 class ControllerCore:
     """The Controller node: TauValues (per frame) in, Twist out, Sense-Perceive-Act cycle.
 
-    The per-frame region taus of the sense phase are pooled (:class:`RoiTausPool`: the mean of
-    each region over the frames that had it; a TauValues message measured the interval since
-    the previous one) and the cycle of Algorithm 1 runs on the message stamps
-    (:class:`taunav.control.spa.SpaController`).
+    The pipeline's :class:`~taunav.pipeline.ControlStage`: the per-feature samples of the
+    TauValues of a sense phase are pooled per region, one trimmed mean each at its end (the
+    pooling rule of :mod:`taunav.pipeline.stages`, the same as in ``taunav run`` and the
+    combined node), and the cycle of Algorithm 1 runs on the message stamps. The layout
+    (parameter ``layout``) must be the Tau Computation node's: a message whose regions differ
+    is dropped (logged).
 
     Args:
         config: Controller configuration (parameters ``spa.*``, ``laws.*``, ``scene.*``,
             ``safety.*``, ``obstacle.*``); None = defaults.
         speed_mps: Cruising speed, m/s (parameter ``robot.speed_mps``).
-        min_region_frames: Fewest frames of a sense phase with a region's tau for the pooled
-            region to count (parameter ``node.min_region_frames``).
+        layout: Regions of the samples it receives (parameter ``layout``).
+        tau: Trim and minimum count of the pool (parameters ``tau.*``); None = defaults.
         log: Where problems are reported.
 
     Raises:
@@ -528,17 +553,22 @@ class ControllerCore:
         *,
         config: ControllerConfig | None = None,
         speed_mps: float = 0.5,
-        min_region_frames: int = 1,
+        layout: LayoutPreset = LayoutPreset.REFERENCE,
+        tau: TauFilterConfig | None = None,
         log: LogFn = _default_log,
     ) -> None:
         control = ControllerConfig() if config is None else config
         _check_type("ControllerCore config", control, ControllerConfig)
+        tau_config = TauFilterConfig() if tau is None else tau
+        _check_type("ControllerCore tau", tau_config, TauFilterConfig)
+        _check_type("ControllerCore layout", layout, LayoutPreset)
         self._run = _run_with(
             robot=replace(RobotConfig(), speed_mps=speed_mps), spa=control.spa, laws=control.laws,
             scene=control.scene, safety=control.safety, obstacle=control.obstacle,
+            tau=tau_config, layout=layout,
         )  # fmt: skip
-        self._options = NodeOptions(min_region_frames=min_region_frames)
-        self._controller = self._make_controller(self._run, self._options)
+        self._options = NodeOptions()
+        self._stage = self._make_stage(self._run)
         self._log = log
         self._problems = _Problems(log)
         self._guard = _StampGuard()
@@ -547,19 +577,21 @@ class ControllerCore:
         self._twist = TwistData.stop()
 
     @staticmethod
-    def _make_controller(run: RunConfig, options: NodeOptions) -> SpaController:
-        pool = RoiTausPool(min_valid_frames=options.min_region_frames)
-        return SpaController(run.controller(), accumulator=pool, speed_mps=run.robot.speed_mps)
+    def _make_stage(run: RunConfig) -> ControlStage:
+        return ControlStage(
+            layout=RoiLayout.preset(run.layout), tau=run.tau, controller=run.controller(),
+            speed_mps=run.robot.speed_mps,
+        )  # fmt: skip
 
     @property
     def config(self) -> ControllerConfig:
         """The controller configuration in use."""
-        return self._controller.config
+        return self._stage.controller.config
 
     @property
     def speed_mps(self) -> float:
         """The cruising speed, m/s."""
-        return self._controller.speed_mps
+        return self._stage.controller.speed_mps
 
     @property
     def run_config(self) -> RunConfig:
@@ -574,7 +606,7 @@ class ControllerCore:
     @property
     def mode(self) -> Scene:
         """The scene acted on (``.value``: the mode name of trajectory.csv)."""
-        return self._controller.mode
+        return self._stage.controller.mode
 
     @property
     def phase(self) -> Phase:
@@ -590,13 +622,13 @@ class ControllerCore:
 
     def reconfigure(self, run_config: RunConfig, options: NodeOptions) -> None:
         """Use new parameters; the cycle restarts with a fresh sense phase."""
-        self._controller = self._make_controller(run_config, options)
+        self._stage = self._make_stage(run_config)
         self._run, self._options = run_config, options
         self._guard.reset()
 
     def reset(self) -> None:
         """Start over: a fresh sense phase at the next message."""
-        self._controller.reset()
+        self._stage.reset()
         self._guard.reset()
         self._output = None
 
@@ -612,22 +644,41 @@ class ControllerCore:
             _stamp_problem(self._problems, "controller TauValues", verdict, msg.stamp_s,
                            self._guard.last_s)  # fmt: skip
             return self._twist
-        previous_s = self._guard.last_s
         if verdict is _Stamp.RESTART:
             self._log(f"controller: the clock jumped back to {msg.stamp_s:.3f} s: cycle restarts")
-            self._controller.reset()
-            previous_s = None
+            self._stage.reset()
         self._guard.accept(msg.stamp_s)
-        taus = taus_from_wire(msg)
+        samples = self._samples(msg)
         if self._watchdog.valid():
-            self._controller.reset()
-            previous_s = None
-        sample = None if previous_s is None else RoiTausSample(taus, msg.stamp_s - previous_s)
-        self._output = self._controller.step(sample, msg.stamp_s)
+            self._stage.reset()
+        self._output = self._stage.step(samples, msg.stamp_s)
         self._problems.recovered()
         perceiving = self._watchdog.perceiving
         self._twist = command_to_twist(self._output.command) if perceiving else TwistData.stop()
         return self._twist
+
+    def _samples(self, msg: TauValuesData) -> FrameSamples | None:
+        """The message's samples, or None (logged) when it has none usable for this layout."""
+        try:
+            samples = samples_from_wire(msg)
+        except InputError as exc:
+            self._problems.report("samples", f"controller: TauValues samples dropped: {exc}")
+            return None
+        names = self._stage.layout.names
+        if samples is None:
+            self._problems.report(
+                "samples",
+                "controller: TauValues without per-feature samples (regions, counts, samples): "
+                "nothing to pool; is the publisher taunav's tau_computation?",
+            )
+        elif samples.names != names:
+            self._problems.report(
+                "samples",
+                f"controller: TauValues of regions {list(samples.names)}, the layout parameter "
+                f"gives {list(names)}: set the same layout on both nodes",
+            )
+            return None
+        return samples
 
     def on_tick(self, now_s: float) -> TwistData | None:
         """Timer callback (e.g. 10 Hz) on the node's clock.
@@ -675,44 +726,27 @@ class CombinedOutput:
     accepted: bool = True
 
 
-class _CentredPool:
-    """A TauAccumulator whose principal point can follow the camera (intrinsics, image size)."""
-
-    def __init__(self, layout: RoiLayout, config: TauFilterConfig) -> None:
-        self._layout = layout
-        self._config = config
-        self._point: tuple[float, float] | None = None
-        self._pool = TauAccumulator(layout, config=config)
-
-    def centre_on(self, point: tuple[float, float]) -> None:
-        if point != self._point:
-            # Pooled samples keep the taus they were computed with; a new point starts a new
-            # window, which happens once when the camera's intrinsics become known.
-            self._point = point
-            self._pool = TauAccumulator(self._layout, config=self._config, principal_point_px=point)
-
-    def add(self, field: FlowField) -> None:
-        self._pool.add(field)
-
-    def result(self) -> RoiTaus:
-        return self._pool.result()
-
-    def reset(self) -> None:
-        self._pool.reset()
-
-    @property
-    def n_frames(self) -> int:
-        return self._pool.n_frames
+def pipeline_config(run: RunConfig, *, undistort: bool = False) -> PipelineConfig:
+    """The pipeline's sections of a run configuration (principal point: ``camera.*``)."""
+    camera = run.camera
+    return PipelineConfig(
+        perception=run.perception,
+        tau=run.tau,
+        layout=run.layout,
+        controller=run.controller(),
+        speed_mps=run.robot.speed_mps,
+        principal_point_px=(camera.principal_x_px, camera.principal_y_px),
+        undistort=undistort,
+    )
 
 
 class CombinedCore:
     """Image in, command out, in one process (the three nodes without the middleware between).
 
-    FeatureTracker -> TauAccumulator -> SpaController, exactly as ``taunav run`` wires them
-    (:mod:`taunav.experiments.episode`): the sense phase pools per-feature taus over its flow
-    fields. Tau is measured from the camera's principal point: the intrinsics when known
-    (:meth:`set_intrinsics`), else the ``camera`` section's rule for the received image size
-    (``(W / 2, H / 2)`` unless ``camera.principal_x_px`` / ``principal_y_px`` are set).
+    The pipeline (:class:`taunav.pipeline.Pipeline`) that ``taunav run`` drives, behind stamp
+    checks, decoding and the perception watchdog. Tau is measured from the camera's principal
+    point: the intrinsics when known (:meth:`set_intrinsics`), else ``camera.principal_x_px`` /
+    ``principal_y_px`` when set, else the image centre ``((W - 1) / 2, (H - 1) / 2)``.
 
     Args:
         run_config: Configuration; its ``perception``, ``tau``, ``layout``, controller sections
@@ -742,8 +776,7 @@ class CombinedCore:
         self._watchdog = _Watchdog(log, "combined")
         self._options = NodeOptions(undistort=undistort)
         self._run = run
-        self._tracker = FeatureTracker(config=run.perception)
-        self._layout, self._pool, self._controller = self._make_controller(run)
+        self._pipeline = Pipeline(pipeline_config(run, undistort=undistort))
         self._size: tuple[int, ...] | None = None
         self._twist = TwistData.stop()
         self._output: ControlOutput | None = None
@@ -752,15 +785,6 @@ class CombinedCore:
         self._stamp_s = 0.0
         self._field: FlowField | None = None
         self._taus: RoiTaus | None = None
-
-    @staticmethod
-    def _make_controller(run: RunConfig) -> tuple[RoiLayout, _CentredPool, SpaController]:
-        layout = RoiLayout.preset(run.layout)
-        pool = _CentredPool(layout, run.tau)
-        controller = SpaController(
-            run.controller(), accumulator=pool, speed_mps=run.robot.speed_mps
-        )
-        return layout, pool, controller
 
     @property
     def run_config(self) -> RunConfig:
@@ -775,7 +799,7 @@ class CombinedCore:
     @property
     def layout(self) -> RoiLayout:
         """The regions in use."""
-        return self._layout
+        return self._pipeline.layout
 
     @property
     def intrinsics(self) -> CameraIntrinsics | None:
@@ -785,7 +809,7 @@ class CombinedCore:
     @property
     def mode(self) -> Scene:
         """The scene acted on."""
-        return self._controller.mode
+        return self._pipeline.control_stage.controller.mode
 
     @property
     def phase(self) -> Phase:
@@ -807,26 +831,19 @@ class CombinedCore:
     def reconfigure(self, run_config: RunConfig, options: NodeOptions) -> None:
         """Use new parameters.
 
-        The tracker restarts if ``perception`` changed, the cycle if any controller, tau,
-        layout or robot key did.
+        Any change starts the pipeline over: new tracks and a fresh sense phase.
         """
-        tracker = self._tracker
-        if run_config.perception != self._run.perception:
-            tracker = FeatureTracker(config=run_config.perception)
-            self._size = None
-        parts = (self._layout, self._pool, self._controller)
-        if (run_config.controller(), run_config.tau, run_config.layout, run_config.robot) != (
-            self._run.controller(), self._run.tau, self._run.layout, self._run.robot
-        ):  # fmt: skip
-            parts = self._make_controller(run_config)
-        self._tracker = tracker
-        self._layout, self._pool, self._controller = parts
+        if run_config == self._run and options == self._options:
+            return
+        pipeline = Pipeline(pipeline_config(run_config, undistort=options.undistort))
+        pipeline.tau_stage.set_intrinsics(self._intrinsics.camera)
+        self._pipeline = pipeline
+        self._size = None
         self._run, self._options = run_config, options
 
     def reset(self) -> None:
         """Start over: tracks, cycle and stamps."""
-        self._tracker.reset()
-        self._controller.reset()
+        self._pipeline.reset()
         self._guard.reset()
         self._size = None
         self._output = None
@@ -838,13 +855,14 @@ class CombinedCore:
             InputError: If ``intrinsics`` is not a CameraIntrinsics.
         """
         self._intrinsics.set(intrinsics)
+        self._pipeline.tau_stage.set_intrinsics(self._intrinsics.camera)
 
     def on_camera_info(
         self, *, height: int, width: int, k: Sequence[float], d: Sequence[float]
     ) -> bool:
         """Take the intrinsics of a sensor_msgs/CameraInfo; logs and returns False if unusable."""
         try:
-            self._intrinsics.set(intrinsics_from_camera_info(height, width, k, d))
+            self.set_intrinsics(intrinsics_from_camera_info(height, width, k, d))
         except InputError as exc:
             self._problems.report("camera_info", f"combined: CameraInfo ignored: {exc}")
             return False
@@ -852,13 +870,8 @@ class CombinedCore:
 
     def principal_point_px(self, *, width: int, height: int) -> tuple[float, float]:
         """The (cx, cy) tau is measured from for images of this size (class docstring)."""
-        point = self._intrinsics.principal_point(width, height)
-        if point is not None:
-            return point
-        camera = self._run.camera
-        cx = width / 2.0 if camera.principal_x_px is None else camera.principal_x_px
-        cy = height / 2.0 if camera.principal_y_px is None else camera.principal_y_px
-        return float(cx), float(cy)
+        self._intrinsics.principal_point(width, height)  # logs a size mismatch once
+        return self._pipeline.tau_stage.principal_point_px(width=width, height=height)
 
     def _hold(self) -> CombinedOutput:
         return CombinedOutput(
@@ -884,41 +897,40 @@ class CombinedCore:
             return self._hold()
         if verdict is _Stamp.RESTART:
             self._log(f"combined: the clock jumped back to {msg.stamp_s:.3f} s: starting over")
-            self._tracker.reset()
-            self._controller.reset()
+            self._pipeline.reset()
         if self._size is not None and frame.shape != self._size:
             self._log(
                 f"combined: image size changed from {self._size[1]}x{self._size[0]} to "
                 f"{frame.shape[1]}x{frame.shape[0]}: tracks reset"
             )
-            self._tracker.reset()
+            self._pipeline.reset_tracks()
         self._size = frame.shape
         self._guard.accept(msg.stamp_s)
         height, width = frame.shape
-        self._pool.centre_on(self.principal_point_px(width=width, height=height))
+        self.principal_point_px(width=width, height=height)
         try:
-            field = self._tracker.update(frame, msg.stamp_s)
+            flow = self._pipeline.flow_stage.update(frame, msg.stamp_s)
         except (TaunavError, cv2.error) as exc:
             self._problems.report("image", f"combined: image dropped: {exc}")
-            self._tracker.reset()
+            self._pipeline.reset_tracks()
             return self._hold()
-        taus = None
-        if field is not None:
-            field = _undistorted(self, field)
-            taus = _frame_taus(self, field)
-            if self._watchdog.valid():
-                self._controller.reset()
-        self._output = self._controller.step(field, msg.stamp_s)
+        out = None if flow is None else self._pipeline.tau_stage.update(flow)
+        if out is not None and self._watchdog.valid():
+            self._pipeline.control_stage.reset()
+        control = self._pipeline.control_stage
+        self._output = control.step(None if out is None else out.samples, msg.stamp_s)
         perceiving = self._watchdog.perceiving
         self._twist = command_to_twist(self._output.command) if perceiving else TwistData.stop()
+        field = None if out is None else out.field
+        taus = None if out is None else out.frame_taus.to_roi_taus()
         self._frame, self._frame_id, self._stamp_s = frame, msg.frame_id, msg.stamp_s
         self._field, self._taus = field, taus
         self._problems.recovered()
         return CombinedOutput(
             twist=self._twist,
             flow=None if field is None else flow_to_wire(field, frame_id=msg.frame_id),
-            taus=None if taus is None else taus_to_wire(
-                taus, height=height, width=width, frame_id=msg.frame_id
+            taus=None if out is None else _taus_message(
+                out, height=height, width=width, frame_id=msg.frame_id
             ),
             mode=self._output.mode.value,
             phase=self._output.phase.value,
@@ -948,9 +960,7 @@ class CombinedCore:
         if field is not None and (field.width_px, field.height_px) != (width, height):
             field = None
         point = self.principal_point_px(width=width, height=height)
-        bgr = annotate_frame(
-            image, field, self._taus, layout=self._layout, principal_point_px=point
-        )
+        bgr = annotate_frame(image, field, self._taus, layout=self.layout, principal_point_px=point)
         _draw_status(bgr, f"{self.mode.value} {self.phase.value}  v {self._twist.linear_x:.2f} "
                           f"m/s  u {self._twist.angular_z:+.2f} rad/s")  # fmt: skip
         return array_to_image(bgr, stamp_s=self._stamp_s, frame_id=self._frame_id, encoding="bgr8")

@@ -50,21 +50,14 @@ class NodeOptions:
     Attributes:
         undistort: Undistort feature positions with the camera's distortion coefficients
             (CameraInfo ``d`` or the calibration YAML) before tau (tau_computation, combined).
-        min_region_frames: Controller node: a region's pooled tau is missing when fewer than
-            this many TauValues of the sense phase had it (>= 1).
     """
 
     undistort: bool = False
-    min_region_frames: int = 1
 
     def __post_init__(self) -> None:
         undistort: object = self.undistort
         if not isinstance(undistort, bool):
             msg = f"NodeOptions.undistort: expected true or false, got {self.undistort!r}"
-            raise ConfigError(msg)
-        value: object = self.min_region_frames
-        if isinstance(value, bool) or not (isinstance(value, int) and value >= 1):
-            msg = f"NodeOptions.min_region_frames: expected an integer >= 1, got {value!r}"
             raise ConfigError(msg)
 
 
@@ -125,7 +118,8 @@ _NODE_KEYS: Final = MappingProxyType(
     {
         "optical_flow": _PERCEPTION,
         "tau_computation": _TAU,
-        "controller": (*_CONTROL, "node.min_region_frames"),
+        # The controller pools the Tau node's samples: it needs the same tau.* and layout.
+        "controller": (*_CONTROL, "tau", "layout"),
         "combined": (*_PERCEPTION, *_TAU, *_CONTROL),
     }
 )

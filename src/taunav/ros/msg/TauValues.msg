@@ -8,3 +8,11 @@ float32 tau_fr
 float32 tau_l
 float32 tau_r
 float32 tau_c
+# taunav's additions (the fields above are the thesis's, unchanged): the frame's per-feature
+# taus, region by region, which a Controller pools over its sense phase (the one pooling rule
+# of every taunav consumer: docs/ros.md). regions and counts have one length; dt is the
+# OpticalFlow's: the samples measured the interval (stamp - dt, stamp].
+float32 dt
+string[] regions
+uint32[] counts
+float32[] samples

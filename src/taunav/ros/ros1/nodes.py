@@ -341,7 +341,8 @@ def taus_from_ros(msg: Any) -> TauValuesData:
     return TauValuesData(
         stamp_s=_stamp_s(msg.header), frame_id=msg.header.frame_id, height=msg.height,
         width=msg.width, tau_fl=msg.tau_fl, tau_fr=msg.tau_fr, tau_l=msg.tau_l,
-        tau_r=msg.tau_r, tau_c=msg.tau_c,
+        tau_r=msg.tau_r, tau_c=msg.tau_c, dt=msg.dt, regions=tuple(msg.regions),
+        counts=tuple(msg.counts), samples=msg.samples,
     )  # fmt: skip
 
 
@@ -351,6 +352,8 @@ def _taus_to_ros(api: _Api, data: TauValuesData) -> Any:
     msg.height, msg.width = data.height, data.width
     msg.tau_fl, msg.tau_fr, msg.tau_l = data.tau_fl, data.tau_fr, data.tau_l
     msg.tau_r, msg.tau_c = data.tau_r, data.tau_c
+    msg.dt, msg.regions, msg.counts = data.dt, list(data.regions), list(data.counts)
+    msg.samples = np.asarray(data.samples, np.float32)  # numpy_msg: one tobytes()
     return msg
 
 

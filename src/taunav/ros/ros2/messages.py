@@ -147,6 +147,10 @@ def taus_to_msg(ros: Ros2, data: TauValuesData) -> Any:
         value = float(getattr(data, name))
         # float32 on the wire: a value past its range or NaN would arrive as inf / NaN.
         setattr(msg, name, value if math.isfinite(value) and abs(value) < 3.0e38 else -1.0)
+    msg.dt = float(data.dt)
+    msg.regions = list(data.regions)
+    msg.counts = array.array("I", data.counts)
+    msg.samples = _float32s(data.samples)
     return msg
 
 
@@ -158,6 +162,10 @@ def taus_from_msg(msg: Any) -> TauValuesData:
         height=msg.height,
         width=msg.width,
         **{name: getattr(msg, name) for name in _TAU_FIELDS},
+        dt=msg.dt,
+        regions=tuple(msg.regions),
+        counts=tuple(msg.counts),
+        samples=np.frombuffer(msg.samples, dtype=np.float32),
     )
 
 

@@ -1,0 +1,324 @@
+"""The three stages of the navigation pipeline and their seams (thesis 4.2 and 5; Algorithm 1).
+
+The thesis splits navigation into three ROS nodes: Optical Flow (frames -> OpticalFlow),
+Tau Computation (OpticalFlow -> TauValues) and Controller (TauValues -> Twist). Each stage here
+is one of them, pure and clocked by the frame stamps; the in-process pipeline
+(:class:`~taunav.pipeline.Pipeline`) chains the same three objects, and the ROS nodes run one
+each with the middleware between. What crosses a seam is rounded to what the wire carries, in
+process too, so a chain of three nodes and one process compute the same commands, bit for bit:
+
+- flow -> tau: the OpticalFlow message holds float32 points and velocities (fig. 5.4), so
+  :class:`FlowStage` rounds its field to float32 (:func:`flow_at_wire_precision`);
+- tau -> control: TauValues carries, besides the thesis's per-frame region taus (fig. 5.8), the
+  frame's per-feature taus region by region (``counts``, ``samples``: float32), so
+  :class:`TauStage` rounds its :class:`~taunav.perception.FrameSamples` to float32.
+
+**Pooling rule** (one for every consumer): a sense phase pools the per-feature taus of all its
+frames per region and takes one trimmed mean per region at its end, missing (-1 on the wire)
+when fewer than ``tau.min_count`` remain: Algorithm 1's ``all_TTT`` (the collection of the
+sense phase's tau values "and information about their distribution", thesis 3.2) reduced with
+the filtering of section 5.2 / Listing 5.1. The per-frame rule of section 5.2 (trim, average,
+-1 below the count, on one frame) gives the contract fields of TauValues, for the thesis's
+consumers and for plots; a pool of per-frame means would weigh a frame with 3 features like
+one with 300, and leave the centre region (1/12 of the width) missing most of the time.
+
+**Principal point** (one default for every consumer): tau is measured from the camera's
+intrinsics when known (CameraInfo, ``--camera-info``), else from ``principal_point_px`` when
+given (``camera.principal_x_px`` / ``principal_y_px``), else from the image centre
+``((W - 1) / 2, (H - 1) / 2)`` in OpenCV pixel coordinates (pixel centres at integers).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from taunav.control.config import ControllerConfig
+from taunav.control.spa import DEFAULT_SPEED_MPS, ControlOutput, SpaController
+from taunav.errors import ConfigError, InputError
+from taunav.perception.accumulate import FrameSamples, TauAccumulator, frame_samples
+from taunav.perception.flow import FeatureTracker, TrackerConfig
+from taunav.perception.roi import LayoutPreset, RegionTaus, RoiLayout, TauFilterConfig
+from taunav.ros.intrinsics import CameraIntrinsics, undistort_flow
+from taunav.types import FlowField
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+
+__all__ = [
+    "ControlStage",
+    "FlowStage",
+    "PipelineConfig",
+    "TauStage",
+    "TauStageOutput",
+    "flow_at_wire_precision",
+]
+
+
+def _float32(values: npt.NDArray[np.floating]) -> npt.NDArray[np.float64]:
+    return np.asarray(values, dtype=np.float32).astype(np.float64)
+
+
+def flow_at_wire_precision(field: FlowField) -> FlowField:
+    """The flow field with its points and velocities rounded to float32 (OpticalFlow.msg)."""
+    return FlowField(
+        width_px=field.width_px,
+        height_px=field.height_px,
+        dt_s=field.dt_s,
+        x_px=_float32(field.x_px),
+        y_px=_float32(field.y_px),
+        vx_pxps=_float32(field.vx_pxps),
+        vy_pxps=_float32(field.vy_pxps),
+        stamp_s=field.stamp_s,
+    )
+
+
+@dataclass(frozen=True)
+class PipelineConfig:
+    """The sections of the configuration the pipeline uses (``RunConfig.pipeline()``).
+
+    Attributes:
+        perception: Feature tracker (``perception.*``).
+        tau: Region filtering (``tau.*``).
+        layout: Region layout preset (``layout``).
+        controller: Sense-Perceive-Act controller (``spa``, ``laws``, ``scene``, ``safety``,
+            ``obstacle``).
+        speed_mps: Cruising speed the controller commands (``robot.speed_mps``), m/s.
+        principal_point_px: (cx, cy) tau is measured from, pixels, when no intrinsics are known
+            (``camera.principal_x_px``, ``principal_y_px``); a None component (or None) = the
+            image centre along that axis.
+        undistort: Undistort feature positions with the intrinsics' distortion before tau.
+    """
+
+    perception: TrackerConfig = field(default_factory=TrackerConfig)
+    tau: TauFilterConfig = field(default_factory=TauFilterConfig)
+    layout: LayoutPreset = LayoutPreset.REFERENCE
+    controller: ControllerConfig = field(default_factory=ControllerConfig)
+    speed_mps: float = DEFAULT_SPEED_MPS
+    principal_point_px: tuple[float | None, float | None] | None = None
+    undistort: bool = False
+
+    def __post_init__(self) -> None:
+        for name, kind in (
+            ("perception", TrackerConfig),
+            ("tau", TauFilterConfig),
+            ("layout", LayoutPreset),
+            ("controller", ControllerConfig),
+        ):
+            value: object = getattr(self, name)
+            if not isinstance(value, kind):
+                msg = f"PipelineConfig.{name}: expected a {kind.__name__}, got {value!r}"
+                raise ConfigError(msg)
+        object.__setattr__(
+            self, "principal_point_px", _check_point("PipelineConfig", self.principal_point_px)
+        )
+
+
+def _check_point(
+    owner: str, point: object
+) -> tuple[float | None, float | None] | None:
+    if point is None:
+        return None
+    if not isinstance(point, (tuple, list)) or len(point) != 2:
+        msg = f"{owner}.principal_point_px: expected (cx, cy) in pixels, got {point!r}"
+        raise ConfigError(msg)
+    checked: list[float | None] = []
+    for value in point:
+        if value is None:
+            checked.append(None)
+            continue
+        number = float(value) if isinstance(value, (int, float)) else math.nan
+        if isinstance(value, bool) or not math.isfinite(number):
+            msg = f"{owner}.principal_point_px: expected finite pixels or None, got {point!r}"
+            raise ConfigError(msg)
+        checked.append(number)
+    return checked[0], checked[1]
+
+
+class FlowStage:
+    """Frames in, sparse flow out at wire precision (the Optical Flow node, thesis 5.1).
+
+    Args:
+        config: Feature tracker options.
+    """
+
+    def __init__(self, config: TrackerConfig | None = None) -> None:
+        self._tracker = FeatureTracker(config=config)
+
+    @property
+    def tracker(self) -> FeatureTracker:
+        """The feature tracker (its ``stats``)."""
+        return self._tracker
+
+    def reset(self) -> None:
+        """Forget the previous frame: the next one starts new tracks (and gives no flow)."""
+        self._tracker.reset()
+
+    def update(self, frame: npt.NDArray[np.generic], stamp_s: float) -> FlowField | None:
+        """Flow from the previous frame to this one, float32-rounded; None for the first.
+
+        Raises:
+            InputError: For a frame the tracker cannot use (see :class:`FeatureTracker`).
+        """
+        flow = self._tracker.update(frame, stamp_s)
+        return None if flow is None else flow_at_wire_precision(flow)
+
+
+@dataclass(frozen=True)
+class TauStageOutput:
+    """What the Tau Computation stage makes of one flow field.
+
+    Attributes:
+        samples: Per-feature taus by region, float32-rounded: what the controller pools.
+        frame_taus: The thesis's per-frame region taus of these samples (section 5.2: trim,
+            average, missing below ``tau.min_count``): TauValues' contract fields.
+        field: The flow the taus were computed from (undistorted when asked).
+    """
+
+    samples: FrameSamples
+    frame_taus: RegionTaus
+    field: FlowField
+
+
+class TauStage:
+    """Flow in, per-feature and per-frame region taus out (the Tau Computation node, 5.2).
+
+    Args:
+        layout: Regions.
+        config: Trim, minimum count and feature position.
+        principal_point_px: (cx, cy) when no intrinsics are known; None (or a None component)
+            = the image centre (along that axis).
+        undistort: Undistort feature positions with the intrinsics' distortion before tau.
+    """
+
+    def __init__(
+        self,
+        *,
+        layout: RoiLayout,
+        config: TauFilterConfig,
+        principal_point_px: tuple[float | None, float | None] | None = None,
+        undistort: bool = False,
+    ) -> None:
+        self._layout = layout
+        self._config = config
+        self._fixed_point = _check_point("TauStage", principal_point_px) or (None, None)
+        self._undistort = undistort
+        self._intrinsics: CameraIntrinsics | None = None
+
+    @property
+    def layout(self) -> RoiLayout:
+        """The regions."""
+        return self._layout
+
+    @property
+    def config(self) -> TauFilterConfig:
+        """The filtering options."""
+        return self._config
+
+    @property
+    def intrinsics(self) -> CameraIntrinsics | None:
+        """The camera intrinsics, once known."""
+        return self._intrinsics
+
+    @property
+    def undistort(self) -> bool:
+        """Whether feature positions are undistorted before tau."""
+        return self._undistort
+
+    def set_intrinsics(self, intrinsics: CameraIntrinsics | None) -> None:
+        """Measure tau from these intrinsics' principal point (None: back to the default)."""
+        given: object = intrinsics
+        if given is not None and not isinstance(given, CameraIntrinsics):
+            msg = f"set_intrinsics: expected CameraIntrinsics, got {type(given).__name__}"
+            raise InputError(msg)
+        self._intrinsics = intrinsics
+
+    def principal_point_px(self, *, width: int, height: int) -> tuple[float, float]:
+        """The (cx, cy) tau is measured from in an image of this size (module docstring)."""
+        if self._intrinsics is not None:
+            return self._intrinsics.principal_point_px(width=width, height=height)
+        cx, cy = self._fixed_point
+        return (
+            (width - 1) / 2.0 if cx is None else cx,
+            (height - 1) / 2.0 if cy is None else cy,
+        )
+
+    def update(self, field: FlowField) -> TauStageOutput:
+        """Per-feature taus of one flow field by region, and its per-frame region taus."""
+        if self._undistort and self._intrinsics is not None:
+            field = undistort_flow(field, self._intrinsics)
+        point = self.principal_point_px(width=field.width_px, height=field.height_px)
+        samples = frame_samples(
+            field,
+            layout=self._layout,
+            principal_point_px=point,
+            position=self._config.feature_position,
+        ).as_float32()
+        one_frame = TauAccumulator(self._layout, config=self._config)
+        one_frame.add(samples)
+        return TauStageOutput(samples, one_frame.result_regions(), field)
+
+
+class ControlStage:
+    """Per-frame samples in, commands out (the Controller node; Algorithm 1).
+
+    The Sense-Perceive-Act controller with a :class:`~taunav.perception.TauAccumulator` as
+    its pool: the pooling rule of the module docstring.
+
+    Args:
+        layout: Regions of the samples it is given.
+        tau: Trim and minimum count of the pool.
+        controller: Controller configuration.
+        speed_mps: Cruising speed, m/s.
+    """
+
+    def __init__(
+        self,
+        *,
+        layout: RoiLayout,
+        tau: TauFilterConfig,
+        controller: ControllerConfig,
+        speed_mps: float = DEFAULT_SPEED_MPS,
+    ) -> None:
+        self._layout = layout
+        self._pool = TauAccumulator(layout, config=tau)
+        self._controller = SpaController(controller, accumulator=self._pool, speed_mps=speed_mps)
+
+    @property
+    def controller(self) -> SpaController:
+        """The Sense-Perceive-Act controller (mode, phase, configuration)."""
+        return self._controller
+
+    @property
+    def layout(self) -> RoiLayout:
+        """The regions it pools."""
+        return self._layout
+
+    def needs_frame(self, stamp_s: float) -> bool:
+        """Whether the step at ``stamp_s`` can use that frame's samples (SpaController)."""
+        return self._controller.needs_frame(stamp_s)
+
+    def reset(self) -> None:
+        """Start over with a fresh sense phase."""
+        self._controller.reset()
+
+    def step(self, samples: FrameSamples | None, stamp_s: float) -> ControlOutput:
+        """Advance the cycle to ``stamp_s`` with this frame's samples (None: none).
+
+        Raises:
+            InputError: For samples of another layout, or a non-finite stamp.
+        """
+        if samples is not None and samples.names != self._layout.names:
+            msg = (
+                f"ControlStage.step: samples of regions {list(samples.names)}, the layout has "
+                f"{list(self._layout.names)}"
+            )
+            raise InputError(msg)
+        stamp = float(stamp_s)
+        if not math.isfinite(stamp):
+            msg = f"ControlStage.step stamp_s: expected a finite number, got {stamp_s!r}"
+            raise InputError(msg)
+        return self._controller.step(samples, stamp)
