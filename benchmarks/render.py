@@ -19,7 +19,8 @@ import math
 import time
 
 from lib import machine
-from taunav.sim.camera import CameraConfig, MipFilter, Renderer, RenderOptions
+from taunav.sim.camera import CameraConfig
+from taunav.sim.renderer import MipFilter, Renderer, RenderOptions
 from taunav.sim.world import Pose2D, load_world
 
 FRAMES = 240

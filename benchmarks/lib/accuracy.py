@@ -25,7 +25,7 @@ from taunav.types import REGION_NAMES, FlowField
 
 if TYPE_CHECKING:
     from lib.sequences import Sequence
-    from taunav.sim.camera import Renderer
+    from taunav.sim.renderer import Renderer
 
 LATERAL = ("far_left", "left", "right", "far_right")
 

@@ -21,7 +21,8 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from taunav.sim.camera import CameraConfig, Renderer
+from taunav.sim.camera import CameraConfig
+from taunav.sim.renderer import Renderer
 from taunav.sim.world import Pose2D, load_world
 
 if TYPE_CHECKING:

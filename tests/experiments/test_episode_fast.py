@@ -9,7 +9,7 @@ import pytest
 from taunav.errors import ConfigError
 from taunav.experiments.episode import RunConfig, SimConfig, run_config, run_episode
 from taunav.perception.flow import FeatureTracker
-from taunav.sim.camera import MipFilter
+from taunav.sim.renderer import MipFilter
 
 LOW_RES = {"camera.width_px": 188, "camera.height_px": 120, "camera.rate_hz": 30.0}
 SHORT = {**LOW_RES, "sim.time_limit_s": 6.0}

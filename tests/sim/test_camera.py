@@ -13,19 +13,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from taunav.errors import ConfigError, InputError
-from taunav.sim.camera import (
-    CEILING_ID,
-    FLOOR_ID,
-    SKY_ID,
-    CameraConfig,
-    CameraPreset,
-    MipFilter,
-    Renderer,
-    RenderOptions,
-    SurfaceKind,
-    geometric_tau_s,
-    project_points,
-)
+from taunav.sim.camera import CameraConfig, CameraPreset, project_points
+from taunav.sim.ground_truth import CEILING_ID, FLOOR_ID, SKY_ID, SurfaceKind, geometric_tau_s
+from taunav.sim.renderer import MipFilter, Renderer, RenderOptions
 from taunav.sim.world import Pose2D, World, load_world, world_from_dict
 
 if TYPE_CHECKING:

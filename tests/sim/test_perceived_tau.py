@@ -16,7 +16,7 @@ import pytest
 from taunav.perception import FeatureTracker, RoiLayout, roi_taus_from_flow
 from taunav.perception.roi import trimmed_mean
 from taunav.sim import CameraConfig, make
-from taunav.sim.camera import geometric_tau_s
+from taunav.sim.ground_truth import geometric_tau_s
 from taunav.types import REGION_NAMES
 
 if TYPE_CHECKING:

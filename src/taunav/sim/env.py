@@ -22,13 +22,14 @@ import numpy as np
 import numpy.typing as npt
 
 from taunav.errors import ConfigError, InputError, WorldError
-from taunav.sim.camera import CameraConfig, Renderer
+from taunav.sim.camera import CameraConfig
 from taunav.sim.geometry import (
     CONTACT_TOLERANCE_M,
     Obstacles,
     footprint_clearance_m,
     obstacles_from_world,
 )
+from taunav.sim.renderer import Renderer
 from taunav.sim.robot import (
     RobotConfig,
     RobotState,
@@ -47,7 +48,7 @@ from taunav.sim.world import Pose2D, World, load_world, random_start
 from taunav.types import Command, check_command
 
 if TYPE_CHECKING:
-    from taunav.sim.camera import GroundTruth
+    from taunav.sim.ground_truth import GroundTruth
 
 __all__ = ["DEFAULT_SEED", "FrameRenderer", "GroundTruthAccessor", "NavEnv", "make"]
 

@@ -32,7 +32,8 @@ from taunav.experiments.reproduce.lagrangian.common import (
 )
 from taunav.perception import FeatureTracker, RoiLayout, TrackerConfig, tau_from_flow
 from taunav.sim import CameraConfig, make
-from taunav.sim.camera import Renderer, geometric_tau_s
+from taunav.sim.ground_truth import geometric_tau_s
+from taunav.sim.renderer import Renderer
 from taunav.sim.world import Pose2D, Surface, Texture, TextureKind, Wall, World
 
 if TYPE_CHECKING:

@@ -40,7 +40,8 @@ from taunav.experiments.reproduce.lagrangian.common import (
 )
 from taunav.perception import FeatureTracker, TrackerConfig, tau_from_flow
 from taunav.sim import CameraConfig, make
-from taunav.sim.camera import geometric_tau_s, project_points
+from taunav.sim.camera import project_points
+from taunav.sim.ground_truth import geometric_tau_s
 
 if TYPE_CHECKING:
     from collections.abc import Callable
