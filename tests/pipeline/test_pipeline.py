@@ -139,13 +139,17 @@ def test_control_stage_refuses_another_layout() -> None:
         control.step(None, math.nan)
 
 
-def test_gap_restarts_the_tracks() -> None:
-    # A frame that is not there (skipped, dropped): no flow at the next frame either, since
-    # tracks cannot be followed across a gap.
+def test_missing_frames_and_gaps() -> None:
+    # A dropped frame: the next one is tracked from the last one given (dt = 2 frames); after
+    # reset_tracks (a gap of skipped frames) the next frame starts new tracks: no flow.
     pipeline = Pipeline()
-    frames = zoom_frames(5)
+    frames = zoom_frames(6)
     assert pipeline.step(frames[0], 0.0).flow is None
     assert pipeline.step(frames[1], 1 / HZ).flow is not None
     assert pipeline.step(None, 2 / HZ).flow is None
-    assert pipeline.step(frames[3], 3 / HZ).flow is None
-    assert pipeline.step(frames[4], 4 / HZ).flow is not None
+    across = pipeline.step(frames[3], 3 / HZ).flow
+    assert across is not None
+    assert across.dt_s == pytest.approx(2 / HZ)
+    pipeline.reset_tracks()
+    assert pipeline.step(frames[4], 4 / HZ).flow is None
+    assert pipeline.step(frames[5], 5 / HZ).flow is not None

@@ -36,7 +36,6 @@ from taunav.ros.core import (
     array_to_image,
     taus_to_wire,
 )
-from taunav.ros.nodes import pipeline_config
 from taunav.sim.camera import CameraConfig
 from taunav.types import REGION_NAMES
 
@@ -400,7 +399,7 @@ def test_combined_matches_the_episode_pipeline_in_closed_loop() -> None:
     obs, info = env.reset(seed=0)
     start_y_m = float(info["pose"].y_m)
     core = CombinedCore(run_config=config)
-    reference = Pipeline(pipeline_config(config))
+    reference = Pipeline(config.pipeline())
     modes = set()
     for k in range(240):  # 8 s
         stamp_s = float(info["stamp_s"])

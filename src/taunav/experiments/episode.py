@@ -28,15 +28,14 @@ from taunav.control.config import (
     SceneConfig,
     SpaConfig,
 )
-from taunav.control.spa import ControlOutput, SpaController
 from taunav.errors import ConfigError
 from taunav.experiments.metrics import EpisodeMetrics
 from taunav.io.atomic import write_text_atomic
 from taunav.io.video import VideoWriter
-from taunav.perception.accumulate import TauAccumulator
 from taunav.perception.draw import annotate_frame
-from taunav.perception.flow import FeatureTracker, TrackerConfig
-from taunav.perception.roi import LayoutPreset, RoiLayout, TauFilterConfig
+from taunav.perception.flow import TrackerConfig
+from taunav.perception.roi import LayoutPreset, TauFilterConfig
+from taunav.pipeline import Pipeline, PipelineConfig
 from taunav.sim.camera import CameraConfig
 from taunav.sim.env import make
 from taunav.sim.renderer import MipFilter, Renderer, RenderOptions
@@ -49,6 +48,7 @@ if TYPE_CHECKING:
     import os
     from collections.abc import Mapping
 
+    from taunav.control.spa import ControlOutput
     from taunav.viewer.observer import FrameObserver
 
 
@@ -147,6 +147,18 @@ class RunConfig:
             obstacle=self.obstacle,
         )
 
+    def pipeline(self, *, undistort: bool = False) -> PipelineConfig:
+        """The navigation pipeline's part (principal point: ``camera.principal_*_px``)."""
+        return PipelineConfig(
+            perception=self.perception,
+            tau=self.tau,
+            layout=self.layout,
+            controller=self.controller(),
+            speed_mps=self.robot.speed_mps,
+            principal_point_px=(self.camera.principal_x_px, self.camera.principal_y_px),
+            undistort=undistort,
+        )
+
 
 def run_config(overrides: Mapping[str, Any] | None = None) -> RunConfig:
     """The default :class:`RunConfig` with ``overrides`` (dotted keys or sections) applied."""
@@ -203,22 +215,6 @@ class EpisodeRecord:
         return buffer.getvalue()
 
 
-def _principal_point(camera: CameraConfig) -> tuple[float, float]:
-    return (float(camera.cx_px), float(camera.cy_px))
-
-
-def _make_pipeline(cfg: RunConfig) -> tuple[FeatureTracker, SpaController, RoiLayout]:
-    layout = RoiLayout.preset(cfg.layout)
-    tracker = FeatureTracker(config=cfg.perception)
-    accumulator = TauAccumulator(
-        layout, config=cfg.tau, principal_point_px=_principal_point(cfg.camera)
-    )
-    controller = SpaController(
-        cfg.controller(), accumulator=accumulator, speed_mps=cfg.robot.speed_mps
-    )
-    return tracker, controller, layout
-
-
 def run_episode(
     world: str | os.PathLike[str] | World,
     *,
@@ -231,11 +227,11 @@ def run_episode(
 ) -> EpisodeMetrics:
     """Run one closed-loop episode and return its metrics; optionally write its artefacts.
 
-    Each camera frame goes through the FeatureTracker (flow), the SPA controller (pooling,
-    perceive, act) and back to the robot as the next command; the robot's first command is
-    the controller's answer to the reset frame. With ``sim.skip_unused_frames`` (default) the
-    frames the controller cannot use are neither rendered nor tracked (see
-    :class:`SimConfig`).
+    Each camera frame goes through the navigation pipeline (:class:`taunav.pipeline.Pipeline`:
+    flow, taus, the SPA controller's pooling, perceive and act) and back to the robot as the
+    next command; the robot's first command is the pipeline's answer to the reset frame. With
+    ``sim.skip_unused_frames`` (default) the frames the controller cannot use are neither
+    rendered nor tracked (see :class:`SimConfig`).
 
     Args:
         world: Bundled id, world file, or World.
@@ -256,7 +252,8 @@ def run_episode(
         world_obj, camera=cfg.camera, robot=cfg.robot, physics_hz=cfg.sim.physics_hz,
         time_limit_s=cfg.sim.time_limit_s or None, renderer=renderer,
     )  # fmt: skip
-    tracker, controller, layout = _make_pipeline(cfg)
+    pipeline = Pipeline(cfg.pipeline())
+    layout = pipeline.layout
     out = None if out_dir is None else Path(out_dir)
     record = EpisodeRecord()
     wall_start = time.perf_counter()
@@ -280,16 +277,17 @@ def run_episode(
             observer.start(layout=layout, world=env.world)
         while True:
             stamp_s = float(info["stamp_s"])
-            flow = None
+            frame = None
             if not (track and info["frame_rendered"]):
                 after_gap = True
             elif not info["frame_dropped"]:
                 if after_gap:
                     # Tracks cannot be followed across skipped frames: start afresh.
-                    tracker.reset()
+                    pipeline.reset_tracks()
                     after_gap = False
-                flow = tracker.update(obs, stamp_s)
-            step = controller.step(flow, stamp_s)
+                frame = obs
+            result = pipeline.step(frame, stamp_s)
+            flow, step = result.flow, result.output
             record.add(stamp_s, info, step)
             last_taus = step.roi_taus if step.roi_taus is not None else last_taus
             if writer is not None:
@@ -302,7 +300,7 @@ def run_episode(
                 ))  # fmt: skip
             if env.done:
                 break
-            track = not skip or controller.needs_frame(env.next_stamp_s)
+            track = not skip or pipeline.needs_frame(env.next_stamp_s)
             obs, _, truncated, info = env.step(step.command, render=track or writer is not None)
     metrics = EpisodeMetrics.from_trajectory(
         world=env.world.name, seed=seed, xy_m=np.asarray(record.xy_m),

@@ -159,7 +159,8 @@ class _McapOut:
         self._put(TOPICS["taus"], msg.stamp_s, self._types[msg_type("TauValues")](
             header=self._header(msg.stamp_s), height=msg.height, width=msg.width,
             tau_fl=msg.tau_fl, tau_fr=msg.tau_fr, tau_l=msg.tau_l, tau_r=msg.tau_r,
-            tau_c=msg.tau_c,
+            tau_c=msg.tau_c, dt=msg.dt, regions=list(msg.regions),
+            counts=np.asarray(msg.counts, dtype=np.uint32), samples=msg.samples,
         ))  # fmt: skip
 
     def twist(self, stamp_s: float, twist: TwistData) -> None:

@@ -78,7 +78,6 @@ class Pipeline:
         self._control = ControlStage(
             layout=layout, tau=cfg.tau, controller=cfg.controller, speed_mps=cfg.speed_mps
         )
-        self._after_gap = False
 
     @property
     def config(self) -> PipelineConfig:
@@ -113,32 +112,44 @@ class Pipeline:
         """Start over: tracks and cycle."""
         self._flow.reset()
         self._control.reset()
-        self._after_gap = False
 
     def reset_tracks(self) -> None:
-        """Forget the previous frame only (a size change, a clock restart of the camera)."""
+        """Forget the previous frame only, where tracks cannot be followed.
+
+        After a gap (frames skipped while turning), a size change or a camera restart.
+        """
         self._flow.reset()
+
+    def sense(
+        self, frame: npt.NDArray[np.generic] | None, stamp_s: float
+    ) -> tuple[FlowField | None, TauStageOutput | None]:
+        """The flow and taus of one frame (None, None without a frame or before flow).
+
+        Raises:
+            InputError: For a frame the tracker cannot use.
+        """
+        flow = None if frame is None else self._flow.update(frame, stamp_s)
+        return flow, None if flow is None else self._tau.update(flow)
+
+    def act(self, taus: TauStageOutput | None, stamp_s: float) -> ControlOutput:
+        """The controller's step at ``stamp_s`` with that frame's taus (None: none).
+
+        Raises:
+            InputError: For a non-finite stamp.
+        """
+        return self._control.step(None if taus is None else taus.samples, stamp_s)
 
     def step(self, frame: npt.NDArray[np.generic] | None, stamp_s: float) -> PipelineStep:
         """Advance the pipeline to ``stamp_s`` with this frame.
 
         Args:
-            frame: The camera frame, or None when there is none to use (not rendered, dropped,
-                undecodable): the controller steps without flow, and the tracker starts anew at
-                the next frame (tracks cannot be followed across a gap).
+            frame: The camera frame, or None when there is none (dropped, not rendered): the
+                controller steps without flow; the next frame is tracked from the last one
+                given, unless :meth:`reset_tracks` is called first.
             stamp_s: The frame's stamp, seconds, on the robot's clock.
 
         Raises:
             InputError: For a frame the tracker cannot use, or a non-finite stamp.
         """
-        flow = None
-        if frame is None:
-            self._after_gap = True
-        else:
-            if self._after_gap:
-                self._flow.reset()
-                self._after_gap = False
-            flow = self._flow.update(frame, stamp_s)
-        taus = None if flow is None else self._tau.update(flow)
-        output = self._control.step(None if taus is None else taus.samples, stamp_s)
-        return PipelineStep(flow, taus, output)
+        flow, taus = self.sense(frame, stamp_s)
+        return PipelineStep(flow, taus, self.act(taus, stamp_s))

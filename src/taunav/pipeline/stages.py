@@ -37,13 +37,14 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from taunav.control.config import ControllerConfig
-from taunav.control.spa import DEFAULT_SPEED_MPS, ControlOutput, SpaController
+from taunav.control.scene import Scene
+from taunav.control.spa import DEFAULT_SPEED_MPS, ControlOutput, Phase, SpaController
 from taunav.errors import ConfigError, InputError
 from taunav.perception.accumulate import FrameSamples, TauAccumulator, frame_samples
 from taunav.perception.flow import FeatureTracker, TrackerConfig
 from taunav.perception.roi import LayoutPreset, RegionTaus, RoiLayout, TauFilterConfig
 from taunav.ros.intrinsics import CameraIntrinsics, undistort_flow
-from taunav.types import FlowField
+from taunav.types import Command, FlowField
 
 if TYPE_CHECKING:
     import numpy.typing as npt
@@ -117,9 +118,7 @@ class PipelineConfig:
         )
 
 
-def _check_point(
-    owner: str, point: object
-) -> tuple[float | None, float | None] | None:
+def _check_point(owner: str, point: object) -> tuple[float | None, float | None] | None:
     if point is None:
         return None
     if not isinstance(point, (tuple, list)) or len(point) != 2:
@@ -268,6 +267,11 @@ class ControlStage:
     The Sense-Perceive-Act controller with a :class:`~taunav.perception.TauAccumulator` as
     its pool: the pooling rule of the module docstring.
 
+    The cycle starts at the first frame with samples (after construction or :meth:`reset`):
+    before it the stage commands a stop (mode ``lost``) without stepping the controller. That
+    is what a Controller node sees (its first TauValues is the first frame with flow), so the
+    chain of nodes, the combined node and ``taunav run`` run the same cycle on the same stamps.
+
     Args:
         layout: Regions of the samples it is given.
         tau: Trim and minimum count of the pool.
@@ -286,6 +290,7 @@ class ControlStage:
         self._layout = layout
         self._pool = TauAccumulator(layout, config=tau)
         self._controller = SpaController(controller, accumulator=self._pool, speed_mps=speed_mps)
+        self._started = False
 
     @property
     def controller(self) -> SpaController:
@@ -301,12 +306,21 @@ class ControlStage:
         """Whether the step at ``stamp_s`` can use that frame's samples (SpaController)."""
         return self._controller.needs_frame(stamp_s)
 
+    @property
+    def started(self) -> bool:
+        """Whether the cycle has started (a frame with samples arrived since the last reset)."""
+        return self._started
+
     def reset(self) -> None:
-        """Start over with a fresh sense phase."""
+        """Start over: the cycle starts again at the next frame with samples."""
         self._controller.reset()
+        self._started = False
 
     def step(self, samples: FrameSamples | None, stamp_s: float) -> ControlOutput:
         """Advance the cycle to ``stamp_s`` with this frame's samples (None: none).
+
+        Returns:
+            The controller's output; before the cycle has started, a stop in mode ``lost``.
 
         Raises:
             InputError: For samples of another layout, or a non-finite stamp.
@@ -321,4 +335,14 @@ class ControlStage:
         if not math.isfinite(stamp):
             msg = f"ControlStage.step stamp_s: expected a finite number, got {stamp_s!r}"
             raise InputError(msg)
+        if not self._started:
+            if samples is None:
+                spa = self._controller.config.spa
+                return ControlOutput(
+                    command=Command(0.0, 0.0),
+                    phase=Phase.SENSE if spa.enabled else Phase.CONTINUOUS,
+                    mode=Scene.LOST,
+                    stopped=True,
+                )
+            self._started = True
         return self._controller.step(samples, stamp)

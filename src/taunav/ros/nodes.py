@@ -54,7 +54,6 @@ from taunav.pipeline import (
     ControlStage,
     FlowStage,
     Pipeline,
-    PipelineConfig,
     TauStage,
     TauStageOutput,
 )
@@ -726,20 +725,6 @@ class CombinedOutput:
     accepted: bool = True
 
 
-def pipeline_config(run: RunConfig, *, undistort: bool = False) -> PipelineConfig:
-    """The pipeline's sections of a run configuration (principal point: ``camera.*``)."""
-    camera = run.camera
-    return PipelineConfig(
-        perception=run.perception,
-        tau=run.tau,
-        layout=run.layout,
-        controller=run.controller(),
-        speed_mps=run.robot.speed_mps,
-        principal_point_px=(camera.principal_x_px, camera.principal_y_px),
-        undistort=undistort,
-    )
-
-
 class CombinedCore:
     """Image in, command out, in one process (the three nodes without the middleware between).
 
@@ -776,7 +761,7 @@ class CombinedCore:
         self._watchdog = _Watchdog(log, "combined")
         self._options = NodeOptions(undistort=undistort)
         self._run = run
-        self._pipeline = Pipeline(pipeline_config(run, undistort=undistort))
+        self._pipeline = Pipeline(run.pipeline(undistort=undistort))
         self._size: tuple[int, ...] | None = None
         self._twist = TwistData.stop()
         self._output: ControlOutput | None = None
@@ -835,7 +820,7 @@ class CombinedCore:
         """
         if run_config == self._run and options == self._options:
             return
-        pipeline = Pipeline(pipeline_config(run_config, undistort=options.undistort))
+        pipeline = Pipeline(run_config.pipeline(undistort=options.undistort))
         pipeline.tau_stage.set_intrinsics(self._intrinsics.camera)
         self._pipeline = pipeline
         self._size = None
@@ -909,16 +894,14 @@ class CombinedCore:
         height, width = frame.shape
         self.principal_point_px(width=width, height=height)
         try:
-            flow = self._pipeline.flow_stage.update(frame, msg.stamp_s)
+            _, out = self._pipeline.sense(frame, msg.stamp_s)
         except (TaunavError, cv2.error) as exc:
             self._problems.report("image", f"combined: image dropped: {exc}")
             self._pipeline.reset_tracks()
             return self._hold()
-        out = None if flow is None else self._pipeline.tau_stage.update(flow)
         if out is not None and self._watchdog.valid():
             self._pipeline.control_stage.reset()
-        control = self._pipeline.control_stage
-        self._output = control.step(None if out is None else out.samples, msg.stamp_s)
+        self._output = self._pipeline.act(out, msg.stamp_s)
         perceiving = self._watchdog.perceiving
         self._twist = command_to_twist(self._output.command) if perceiving else TwistData.stop()
         field = None if out is None else out.field
