@@ -64,7 +64,7 @@ class SurfaceKind(Enum):
 
 @dataclass(frozen=True)
 class RayHits:
-    """What rays through given image points hit (see :meth:`Renderer.ray_hits`, :func:`cast_rays`).
+    """What rays through given image points hit (:func:`cast_rays`, ``Renderer.ray_hits``).
 
     Attributes:
         depth_m: Shape (N,), depth along the optical axis; inf for the sky.
@@ -148,7 +148,7 @@ class GroundTruth:
 
     @property
     def surface_id(self) -> IndexArray:
-        """Shape (H, W), id of the surface behind each pixel (see :meth:`Renderer.surface_kind`)."""
+        """Shape (H, W), id of the surface behind each pixel (see ``Renderer.surface_kind``)."""
         return self._maps[1]
 
     @cached_property

@@ -534,16 +534,8 @@ class Renderer:
     def ray_hits(self, pose: Pose2D, x_px: npt.ArrayLike, y_px: npt.ArrayLike) -> RayHits:
         """Cast rays through arbitrary (sub)pixel positions, e.g. tracked features, exactly.
 
-        Args:
-            pose: Robot pose.
-            x_px: Shape (N,) or scalar, image columns.
-            y_px: Same shape, image rows.
-
-        Returns:
-            The nearest surface each ray meets.
-
-        Raises:
-            InputError: If the coordinates are not finite or their shapes differ.
+        :func:`~taunav.sim.ground_truth.cast_rays` against this renderer's world and camera:
+        the same arguments after ``scene`` and ``camera``, the same result and errors.
         """
         return cast_rays(self._scene, self.camera, pose, x_px, y_px)
 
