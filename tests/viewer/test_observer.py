@@ -72,3 +72,12 @@ def test_replay_without_rerun_exits_2_with_one_line(
 def test_a_run_without_viewer_flags_needs_no_rerun(tmp_path: Path) -> None:
     assert main(["run", "corridor", "--no-video", "--out", str(tmp_path / "o"), *LOW]) == 0
     assert sys.modules["rerun"] is None  # never imported
+
+
+def test_an_old_rerun_sdk_is_named_with_the_version_to_get(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr("rerun.__version__", "0.20.3")
+    with pytest.raises(ViewerError) as error:
+        require_rerun("--viewer")
+    assert str(error.value) == (
+        "--viewer needs rerun-sdk >= 0.46, found 0.20.3: pip install -U 'rerun-sdk>=0.46'"
+    )

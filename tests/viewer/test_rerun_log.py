@@ -22,7 +22,14 @@ from taunav.io.bags import BagSample, write_ros2_bag
 from taunav.perception.roi import RoiLayout
 from taunav.sim.camera import CameraConfig
 from taunav.types import REGION_NAMES, Command, FlowField, RoiTaus
-from taunav.viewer import ENTITY_PATHS, ObservedFrame, RerunLogger, ViewerError, open_rerun
+from taunav.viewer import (
+    ENTITY_PATHS,
+    ObservedFrame,
+    RerunLogger,
+    ViewerError,
+    open_rerun,
+    rerun_log,
+)
 
 if TYPE_CHECKING:
     from pathlib import Path
@@ -94,11 +101,16 @@ def test_run_records_every_entity_once_per_frame(runs: dict[str, Path]) -> None:
     for key in ("speed", "yaw_rate", "robot"):
         assert recording.frames[ENTITY_PATHS[key]] == list(range(frames)), key
     assert recording.rows[ENTITY_PATHS["trajectory"]] == frames - 1
-    # Images (with their arrows and boxes) only on the frames the simulator rendered.
+    # Images (with their arrows) only on the frames the simulator rendered; the boxes with the
+    # first image and then when a label changes (after a perceive step).
     images = recording.frames[ENTITY_PATHS["image"]]
     assert 0 < len(images) < frames
     assert recording.frames[ENTITY_PATHS["flow"]] == images
-    assert recording.frames[ENTITY_PATHS["regions"]] == images
+    regions = recording.frames[ENTITY_PATHS["regions"]]
+    assert regions[0] == images[0]
+    assert set(regions) <= set(images)
+    perceived = set().union(*(recording.frames.get(ENTITY_PATHS[key], []) for key in TAUS))
+    assert 1 < len(regions) <= 1 + len(perceived)
     assert set(recording.timelines) == {"frame", "sim_time"}
     assert pa.types.is_duration(recording.timelines["sim_time"])
 
@@ -159,7 +171,7 @@ def test_replay_records_the_entities(bag: Path, tmp_path: Path) -> None:
     frames = [int(row.split(",")[0]) for row in taus_csv]
     for key in (*CAMERA, "speed", "yaw_rate", "mode", "phase"):
         assert recording.frames[ENTITY_PATHS[key]][0] == frames[0], key
-    for key in ("image", "flow", "regions", "speed", "yaw_rate"):
+    for key in ("image", "flow", "speed", "yaw_rate"):
         assert recording.frames[ENTITY_PATHS[key]] == frames, key  # every accepted frame
     assert any(recording.rows[ENTITY_PATHS[key]] for key in TAUS)
     assert not [p for p in recording.rows if p.startswith("floor_plan")]
@@ -275,3 +287,24 @@ def test_a_viewer_that_cannot_start_exits_2_with_one_line(
         "Failed to find Rerun Viewer executable in PATH.\n"
     )
     assert list(tmp_path.iterdir()) == []
+
+
+def test_logger_can_log_jpegs(tmp_path: Path) -> None:
+    rrd = tmp_path / "jpeg.rrd"
+    with open_rerun(spawn=False, save_path=rrd, recording_name="jpeg", floor_plan=False,
+                    jpeg_quality=80) as logger:  # fmt: skip
+        logger.start(layout=RoiLayout.reference(), world=None)
+        logger.frame(_frame(0, 0.0, taus=None, mode=Scene.LOST))
+    assert Recording(rrd).column(ENTITY_PATHS["image"], "media_type") == [["image/jpeg"]]
+
+
+def test_a_viewer_already_listening_needs_no_display(monkeypatch: pytest.MonkeyPatch) -> None:
+    """E.g. ``ssh -R 9876:127.0.0.1:9876 robot``: the laptop's viewer, seen from the robot."""
+    monkeypatch.setattr("sys.platform", "linux")
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    monkeypatch.setattr(rerun_log, "_viewer_listening", lambda port=9876: port == 9876)
+    rerun_log.check_viewer_options(spawn=True, save_path=None)
+    monkeypatch.setattr(rerun_log, "_viewer_listening", lambda port=9876: False)
+    with pytest.raises(ViewerError, match="no display"):
+        rerun_log.check_viewer_options(spawn=True, save_path=None)

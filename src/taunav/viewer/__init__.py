@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING
 
 from taunav.viewer.observer import (
     INSTALL_HINT,
+    MIN_RERUN,
     FrameObserver,
     ObservedFrame,
     ViewerError,
@@ -36,6 +37,7 @@ if TYPE_CHECKING:
 __all__ = [
     "ENTITY_PATHS",
     "INSTALL_HINT",
+    "MIN_RERUN",
     "FrameObserver",
     "ObservedFrame",
     "RerunLogger",

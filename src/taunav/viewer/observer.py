@@ -23,10 +23,20 @@ if TYPE_CHECKING:
     from taunav.perception.roi import RoiLayout
     from taunav.sim.world import World
 
-__all__ = ["INSTALL_HINT", "FrameObserver", "ObservedFrame", "ViewerError", "require_rerun"]
+__all__ = [
+    "INSTALL_HINT",
+    "MIN_RERUN",
+    "FrameObserver",
+    "ObservedFrame",
+    "ViewerError",
+    "require_rerun",
+]
 
 #: What to install for the viewer.
 INSTALL_HINT: Final = "pip install 'taunav[viewer]'"
+#: Oldest rerun-sdk (major, minor) the viewer runs on: it uses StateChange, the state timeline
+#: view and ``Viewer.spawn(extra_args=...)`` (tested with 0.46.1).
+MIN_RERUN: Final = (0, 46)
 
 
 class ViewerError(TaunavError):
@@ -42,14 +52,25 @@ def require_rerun(flag: str = "--viewer") -> None:
         flag: The option that asked for the viewer, for the message.
 
     Raises:
-        ViewerError: ``"<flag> needs rerun-sdk: pip install 'taunav[viewer]'"``.
+        ViewerError: ``"<flag> needs rerun-sdk: pip install 'taunav[viewer]'"``, or, for a
+            rerun-sdk older than :data:`MIN_RERUN` (the APIs the viewer uses), which version
+            to upgrade to.
     """
     try:
         import rerun  # noqa: PLC0415  # optional and heavy: only when asked for
-        import rerun.blueprint  # noqa: F401, PLC0415
+        import rerun.blueprint  # noqa: PLC0415
     except ImportError:
         msg = f"{flag} needs rerun-sdk: {INSTALL_HINT}"
         raise ViewerError(msg) from None
+    version = str(getattr(rerun, "__version__", "0"))
+    found = tuple(int(part) if part.isdigit() else 0 for part in version.split(".")[:2])
+    if found < MIN_RERUN:
+        wanted = ".".join(map(str, MIN_RERUN))
+        msg = (
+            f"{flag} needs rerun-sdk >= {wanted}, found {version}: "
+            f"pip install -U 'rerun-sdk>={wanted}'"
+        )
+        raise ViewerError(msg)
 
 
 @dataclass(frozen=True)

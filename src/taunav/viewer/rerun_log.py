@@ -11,11 +11,12 @@ Entities (:data:`ENTITY_PATHS`), on the timelines ``frame`` (sequence: the frame
 ``sim_time`` (the frame's stamp as a duration; a replayed bag whose stamps are wall-clock
 times, >= 1e9 s, gets them as timestamps instead):
 
-- ``camera/image``: the camera frame (JPEG-compressed unless ``jpeg_quality=None``), logged
-  when the simulator rendered it;
+- ``camera/image``: the camera frame (the pixels as they are, or a JPEG with ``jpeg_quality``),
+  logged when the simulator rendered it;
 - ``camera/flow``: the flow vectors, arrows from each feature's position in the previous frame
   to its position in this one (``v * dt``, pixels); none on a frame without flow;
-- ``camera/regions``: the region rectangles, labelled with the latest perceived tau (s);
+- ``camera/regions``: the region rectangles, labelled with the latest perceived tau (s),
+  logged when a label changes;
 - ``taus/<region>``: each region's pooled tau at each perceive step, seconds (a region
   without a valid tau has no point there);
 - ``command/speed_mps`` and ``command/yaw_rate_radps``: the command, m/s and rad/s, every
@@ -37,6 +38,7 @@ import contextlib
 import math
 import os
 import shutil
+import socket
 import sys
 import uuid
 from pathlib import Path
@@ -65,6 +67,7 @@ __all__ = [
     "ENTITY_PATHS",
     "FRAME_TIMELINE",
     "TIME_TIMELINE",
+    "VIEWER_PORT",
     "RerunLogger",
     "check_viewer_options",
     "default_blueprint",
@@ -97,6 +100,9 @@ ENTITY_PATHS: Final = MappingProxyType(
 FRAME_TIMELINE: Final = "frame"
 #: The stamp timeline (a duration; timestamps for wall-clock stamps).
 TIME_TIMELINE: Final = "sim_time"
+
+#: Port of the viewer that ``--viewer`` starts or finds (Rerun's default).
+VIEWER_PORT: Final = 9876
 
 #: Stamps from this many seconds on are wall-clock times (after 2001-09-09), logged as such.
 _EPOCH_STAMP_S: Final = 1e9
@@ -154,14 +160,15 @@ class RerunLogger:
 
     Args:
         recording: Where to log; the caller owns it (sinks, flushing, closing).
-        jpeg_quality: JPEG quality 1-100 of the logged camera frames; None = raw pixels (files
-            and streams several times larger).
+        jpeg_quality: None (default) logs the camera frames as they are (Rerun compresses them
+            losslessly; the simulator's compress well); 1-100 logs them as JPEGs of that
+            quality: smaller recordings of noisy real camera streams, at about 1-5 ms a frame.
 
     Raises:
         ViewerError: For a ``jpeg_quality`` out of its domain.
     """
 
-    def __init__(self, recording: rr.RecordingStream, *, jpeg_quality: int | None = 90) -> None:
+    def __init__(self, recording: rr.RecordingStream, *, jpeg_quality: int | None = None) -> None:
         if jpeg_quality is not None and (
             isinstance(jpeg_quality, bool) or not 1 <= jpeg_quality <= 100
         ):
@@ -175,6 +182,7 @@ class RerunLogger:
         self._phase: str | None = None
         self._last_xy: tuple[float, float] | None = None
         self._absolute_time: bool | None = None
+        self._regions_logged: tuple[int, int, tuple[str, ...]] | None = None
         self._frames = 0
 
     @property
@@ -200,8 +208,17 @@ class RerunLogger:
         log(ENTITY_PATHS["yaw_rate"],
             rr.SeriesLines(names="yaw rate (rad/s)", colors=[_YAW_RATE_RGB], widths=2.0),
             static=True)  # fmt: skip
+        # What never changes is logged once; the frames then carry only what does (cheaper).
+        log(ENTITY_PATHS["flow"], rr.Arrows2D.from_fields(colors=[_FLOW_RGB], radii=_ui(1.0)),
+            static=True)  # fmt: skip
         if world is not None:
             self._log_world(world)
+            log(ENTITY_PATHS["trajectory"],
+                rr.LineStrips2D.from_fields(colors=[_TRAJECTORY_RGB], radii=_ui(1.5),
+                                            draw_order=20.0), static=True)  # fmt: skip
+            log(ENTITY_PATHS["robot"],
+                rr.Arrows2D.from_fields(colors=[_ROBOT_RGB], radii=_ui(3.0), draw_order=30.0),
+                static=True)  # fmt: skip
 
     def frame(self, frame: ObservedFrame) -> None:
         """Log one frame (what the module docstring lists)."""
@@ -264,24 +281,27 @@ class RerunLogger:
             keep = np.all(np.isfinite(tips), axis=1) & np.all(np.isfinite(vectors), axis=1)
             vectors = vectors[keep]
             tails = tips[keep] - vectors
-        arrows = rr.Arrows2D(origins=tails, vectors=vectors, colors=[_FLOW_RGB], radii=_ui(1.0))
-        log(ENTITY_PATHS["flow"], arrows)
+        log(ENTITY_PATHS["flow"], rr.Arrows2D.from_fields(origins=tails, vectors=vectors))
         self._log_regions(width, height)
 
     def _log_regions(self, width: int, height: int) -> None:
+        """The region boxes, when their labels or the image size changed since last logged."""
         if self._layout is None:
             return
         taus = self._taus
         values = {} if taus is None else dict(zip(REGION_NAMES, taus.as_array(), strict=True))
-        mins, sizes, labels, colours = [], [], [], []
-        for index, region in enumerate(self._layout.regions):
-            mins.append((region.x0 * width, region.y0 * height))
-            sizes.append(((region.x1 - region.x0) * width, (region.y1 - region.y0) * height))
-            labels.append(f"{region.name} {_tau_text(float(values.get(region.name, math.nan)))}")
-            colours.append(_region_rgb(region.name, index))
-        self._rec.log(ENTITY_PATHS["regions"],
-                      rr.Boxes2D(mins=mins, sizes=sizes, labels=labels, colors=colours,
-                                 show_labels=True, radii=_ui(1.5)))  # fmt: skip
+        regions = self._layout.regions
+        labels = [f"{r.name} {_tau_text(float(values.get(r.name, math.nan)))}" for r in regions]
+        key = (width, height, tuple(labels))
+        if key == self._regions_logged:
+            return  # the viewer shows the latest boxes logged: these
+        self._regions_logged = key
+        self._rec.log(ENTITY_PATHS["regions"], rr.Boxes2D(
+            mins=[(r.x0 * width, r.y0 * height) for r in regions],
+            sizes=[((r.x1 - r.x0) * width, (r.y1 - r.y0) * height) for r in regions],
+            labels=labels, colors=[_region_rgb(r.name, i) for i, r in enumerate(regions)],
+            show_labels=True, radii=_ui(1.5),
+        ))  # fmt: skip
 
     def _log_world(self, world: World) -> None:
         from taunav.sim.world import box_corners  # noqa: PLC0415  # the simulator, for runs only
@@ -322,15 +342,11 @@ class RerunLogger:
         # One segment per frame: the default layout shows this entity from the start of time to
         # the cursor, so the viewer draws the path so far at any point of the timeline.
         if self._last_xy is not None:
-            segment = rr.LineStrips2D(
-                [[self._last_xy, here]], colors=[_TRAJECTORY_RGB], radii=_ui(1.5), draw_order=20.0
-            )
-            log(ENTITY_PATHS["trajectory"], segment)
+            segment = np.array([[self._last_xy, here]])
+            log(ENTITY_PATHS["trajectory"], rr.LineStrips2D.from_fields(strips=segment))
         self._last_xy = here
         heading = (_HEADING_M * math.cos(theta_rad), _HEADING_M * math.sin(theta_rad))
-        robot = rr.Arrows2D(
-            origins=[here], vectors=[heading], colors=[_ROBOT_RGB], radii=_ui(3.0), draw_order=30.0
-        )
+        robot = rr.Arrows2D.from_fields(origins=np.array([here]), vectors=np.array([heading]))
         log(ENTITY_PATHS["robot"], robot)
 
 
@@ -381,9 +397,21 @@ def _viewer_executable() -> str | None:
     return str(beside) if beside.is_file() else None
 
 
+def _viewer_listening(port: int = VIEWER_PORT) -> bool:
+    """Whether a viewer (or an SSH tunnel to one) already listens on this machine's port."""
+    try:
+        with socket.create_connection(("127.0.0.1", port), timeout=0.2):
+            return True
+    except OSError:
+        return False
+
+
 def _check_display() -> None:
-    if sys.platform.startswith("linux") and not (
-        os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+    """A new viewer needs a display; an open one (e.g. tunnelled from a laptop) does not."""
+    if (
+        sys.platform.startswith("linux")
+        and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+        and not _viewer_listening()
     ):
         msg = (
             "--viewer: no display (DISPLAY and WAYLAND_DISPLAY are unset); record with "
@@ -420,7 +448,7 @@ def open_rerun(
     save_path: str | os.PathLike[str] | None,
     recording_name: str,
     floor_plan: bool,
-    jpeg_quality: int | None = 90,
+    jpeg_quality: int | None = None,
     log: Callable[[str], None] | None = None,
 ) -> Iterator[RerunLogger]:
     """A :class:`RerunLogger` on a new recording that goes to a viewer and/or a file.
@@ -429,7 +457,8 @@ def open_rerun(
     block ends without an exception, so a failed run leaves no half-written recording.
 
     Args:
-        spawn: Start a Rerun viewer (or use the one already listening on port 9876) and stream
+        spawn: Start a Rerun viewer on this machine, listening on 127.0.0.1 only, or use the one
+            already listening on port 9876 (possibly a tunnel to another machine), and stream
             to it.
         save_path: Also (or only) record to this ``.rrd`` file; its folder is created.
         recording_name: Name shown in the viewer (e.g. ``run lab-corridor, seed 0``).
@@ -454,12 +483,12 @@ def open_rerun(
         try:
             # Like rr.spawn, but the viewer listens on this machine only (Rerun's default is
             # every interface); remote viewers are reached with rerun's connect_grpc instead.
-            rr.Viewer.spawn(executable_path=_viewer_executable(), detach_process=True,
-                            extra_args=["--bind", "127.0.0.1"])  # fmt: skip
+            rr.Viewer.spawn(port=VIEWER_PORT, executable_path=_viewer_executable(),
+                            detach_process=True, extra_args=["--bind", "127.0.0.1"])  # fmt: skip
         except (RuntimeError, OSError) as exc:  # not found, or it died (ConnectionError)
             msg = f"--viewer: cannot start the Rerun viewer: {_first_line(exc)}"
             raise ViewerError(msg) from None
-        sinks.append(rr.GrpcSink())
+        sinks.append(rr.GrpcSink(f"rerun+http://127.0.0.1:{VIEWER_PORT}/proxy"))
     staging: Path | None = None
     if target is not None:
         target.parent.mkdir(parents=True, exist_ok=True)
