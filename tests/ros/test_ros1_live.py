@@ -44,6 +44,13 @@ from std_msgs.msg import String  # noqa: E402
 from taunav.ros.core import NODE_PARAMETERS, array_to_image, split_stamp  # noqa: E402
 from taunav.ros.ros1.msgs import load_messages  # noqa: E402
 from taunav.sim import CameraConfig, make  # noqa: E402
+from tests.ros.same_commands import (  # noqa: E402
+    after_first_flow,
+    bag_frames,
+    pipeline_commands,
+    record_bag,
+    replay_commands,
+)
 
 if TYPE_CHECKING:
     from collections.abc import Callable, Iterator
@@ -666,3 +673,58 @@ def test_closed_loop_sim_drives_down_the_corridor(graph: Ros1Graph, tmp_path: Pa
     assert abs(result["x_m"]) < 1.0
     assert rospy.get_param(f"{ns}/taunav_sim/camera/width_px") == WIDTH
     assert "sim: episode ended" in launch.log()
+
+
+def _drop_leading_stops(commands: list[tuple[float, float]]) -> list[tuple[float, float]]:
+    # Before the first frame with flow every consumer commands a stop (the safety timer
+    # repeats it): the answers to compare start with the first command that moves.
+    while commands and commands[0] == (0.0, 0.0):
+        commands = commands[1:]
+    return commands
+
+
+@pytest.mark.parametrize("kind", ["combined", "chain"])
+def test_same_recorded_frames_give_run_and_replay_s_commands(
+    graph: Ros1Graph, msgs: Any, tmp_path: Path, kind: str
+) -> None:
+    # One recorded bag: taunav run's pipeline and taunav replay answer it offline; the combined
+    # node and the chain of three node processes answer it through a rosmaster. Every command
+    # is the same.
+    bag = record_bag(tmp_path)
+    recorded = bag_frames(bag)
+    expected = after_first_flow(pipeline_commands(recorded))
+    assert after_first_flow(replay_commands(bag, tmp_path / "replay")) == expected
+    ns = f"/same_{kind}"
+    quiet = "_tick_hz:=1.0"  # the safety timer only repeats stops before the first flow
+    if kind == "combined":
+        graph.node("combined", f"__ns:={ns}", quiet)
+    else:
+        graph.node("flow", f"__ns:={ns}")
+        graph.node("tau", f"__ns:={ns}")
+        graph.node("controller", f"__ns:={ns}", quiet)
+    cmd = Listener(f"{ns}/jackal_velocity_controller/cmd_vel", Twist)
+    taus = Listener(f"{ns}/tau_values", msgs.tau_values)
+    camera = Camera(f"{ns}/front/image_raw")
+    try:
+        camera.wait_for_subscribers(graph)
+        wait_until(graph, lambda: taus.subscriber.get_num_connections() > 0, timeout_s=30,
+                   what="a publisher of tau values")  # fmt: skip
+        for k, (stamp_s, frame) in enumerate(recorded):
+            camera.publish(_ros_image(frame, stamp_s))
+            if k == 0:
+                time.sleep(0.3)  # frame 0 has no answer on tau_values: give it time
+            else:
+                wait_until(graph, lambda n=k: len(taus.snapshot()) >= n, timeout_s=10,
+                           what=f"the answer to frame {k}")  # fmt: skip
+
+        def answers() -> list[tuple[float, float]]:
+            return _drop_leading_stops(
+                [(float(c.linear.x), float(c.angular.z)) for c in cmd.snapshot()]
+            )
+
+        wait_until(graph, lambda: len(answers()) >= len(expected), timeout_s=10,
+                   what="a command per frame")  # fmt: skip
+        assert answers() == expected
+    finally:
+        cmd.close()
+        taus.close()

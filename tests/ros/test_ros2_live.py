@@ -33,10 +33,12 @@ from taunav.ros.core import (
     TauCore,
     TauValuesData,
     apply_parameters,
+    array_to_image,
 )
 from taunav.ros.ros2.messages import (
     flow_from_msg,
     image_from_msg,
+    image_to_msg,
     stamp_of,
     taus_from_msg,
     taus_to_msg,
@@ -52,6 +54,13 @@ from taunav.ros.ros2.nodes import (
 )
 from taunav.ros.ros2.runtime import find_msgs_prefix
 from tests.ros.ros2_support import HEIGHT, LOW_RES, WIDTH, Probe, Spinner, image_msgs, wait_until
+from tests.ros.same_commands import (
+    after_first_flow,
+    bag_frames,
+    pipeline_commands,
+    record_bag,
+    replay_commands,
+)
 
 if TYPE_CHECKING:
     from collections.abc import Iterator
@@ -259,7 +268,7 @@ def test_closed_loop_with_the_sim_node_drives_down_the_corridor(graph: Graph) ->
     assert status.timeouts <= 3  # answers came: the loop was closed over the middleware
     # The sim's CameraInfo reached the tau node: the simulated camera's principal point.
     tau = next(s for s in graph.shells if isinstance(s, TauNode))
-    assert tau.core.principal_point_px(width=188, height=120) == (94.0, 60.0)
+    assert tau.core.principal_point_px(width=188, height=120) == (93.5, 59.5)
     wait_until(lambda: len(odom) >= 290, timeout_s=5.0, what="odometry")
     last = odom.snapshot()[-1]
     assert last.pose.pose.position.y == pytest.approx(status.y_m, abs=0.05)
@@ -454,3 +463,50 @@ def test_entry_points_exit_2_with_one_line_for_bad_arguments(
     err = capsys.readouterr().err
     assert err.count("\n") == 1
     assert "alpha_s" in err
+
+
+def _drop_leading_stops(commands: list[tuple[float, float]]) -> list[tuple[float, float]]:
+    # Before the first frame with flow every consumer commands a stop (and the safety timer
+    # repeats it): the answers to compare start with the first command that moves.
+    while commands and commands[0] == (0.0, 0.0):
+        commands = commands[1:]
+    return commands
+
+
+@pytest.mark.parametrize("graph_kind", ["combined", "three-node chain"])
+def test_same_recorded_frames_give_run_and_replay_s_commands(
+    graph: Graph, tmp_path: Path, graph_kind: str
+) -> None:
+    # One recorded bag: taunav run's pipeline and taunav replay answer it offline; the combined
+    # node and the chain of three nodes answer it over Fast DDS. Every command is the same.
+    bag = record_bag(tmp_path)
+    frames = bag_frames(bag)
+    expected = after_first_flow(pipeline_commands(frames))
+    assert after_first_flow(replay_commands(bag, tmp_path / "replay")) == expected
+    ros = graph.ros
+    quiet = {"ros.tick_hz": 1.0}  # the safety timer only repeats stops before the first flow
+    if graph_kind == "combined":
+        graph.start(CombinedNode, parameter_overrides={**quiet, "ros.publish_taus": True})
+    else:
+        graph.start(FlowNode)
+        graph.start(TauNode)
+        graph.start(ControllerNode, parameter_overrides=quiet)
+    probe = graph.probe
+    taus = probe.listen(TOPICS["taus"], ros.TauValues)
+    cmds = probe.listen(TOPICS["cmd_vel"], ros.Twist)
+    probe.publisher(TOPICS["image"], ros.Image)
+    probe.wait_connected()
+    images = [
+        image_to_msg(ros, array_to_image(frame, stamp_s=stamp_s, frame_id="front_camera"))
+        for stamp_s, frame in frames
+    ]
+    publish_lockstep(graph, images[:1], taus, first=0)
+    time.sleep(0.2)  # frame 0 has no answer on /tau_values: give it time to be tracked
+    publish_lockstep(graph, images[1:], taus, first=1)
+    wait_until(lambda: len(_drop_leading_stops(_twists(cmds))) >= len(expected),
+               timeout_s=10.0, what="a command per frame")  # fmt: skip
+    assert _drop_leading_stops(_twists(cmds)) == expected
+
+
+def _twists(inbox: Any) -> list[tuple[float, float]]:
+    return [(float(c.linear.x), float(c.angular.z)) for c in inbox.snapshot()]

@@ -9,8 +9,11 @@ from taunav.sim.world import Pose2D, World, world_from_dict
 
 __all__ = ["AHEAD", "FLOOR", "ROUND", "SKY", "frontal_wall", "uniform", "world_with"]
 
-# A camera with round numbers: fx = fy = 200 px, principal point (200, 150), mounted at 0.3 m.
-ROUND = CameraConfig(width_px=400, height_px=300, focal_x_px=200.0)
+# A camera with round numbers: fx = fy = 200 px, principal point (200, 150) (given: the default
+# would be the image centre (199.5, 149.5)), mounted at 0.3 m.
+ROUND = CameraConfig(
+    width_px=400, height_px=300, focal_x_px=200.0, principal_x_px=200.0, principal_y_px=150.0
+)
 SKY, FLOOR = 200, 100  # default sky gray and the floor gray used below
 AHEAD = Pose2D(0.0, 0.0, 0.0)  # at the origin looking along +x
 

@@ -21,15 +21,16 @@ def test_default_is_the_mynt_eye_s1030() -> None:
     camera = CameraConfig()
     assert (camera.width_px, camera.height_px, camera.hfov_deg) == (752, 480, 122.0)
     assert (camera.rate_hz, camera.mount_height_m) == (60.0, 0.3)
-    # (752 / 2) / tan(61 deg) = 376 / 1.804048 = 208.420 px; square pixels; image centre.
+    # (752 / 2) / tan(61 deg) = 376 / 1.804048 = 208.420 px; square pixels; the image centre
+    # in pixel-centre coordinates, ((752 - 1) / 2, (480 - 1) / 2).
     assert camera.fx_px == pytest.approx(208.4202, abs=1e-4)
     assert camera.fy_px == camera.fx_px
-    assert (camera.cx_px, camera.cy_px) == (376.0, 240.0)
+    assert (camera.cx_px, camera.cy_px) == (375.5, 239.5)
     assert camera.period_s == pytest.approx(1 / 60)
     assert camera.vfov_deg == pytest.approx(2 * math.degrees(math.atan(240 / camera.fx_px)))
     assert camera.camera_matrix().tolist() == [
-        [camera.fx_px, 0.0, 376.0],
-        [0.0, camera.fx_px, 240.0],
+        [camera.fx_px, 0.0, 375.5],
+        [0.0, camera.fx_px, 239.5],
         [0.0, 0.0, 1.0],
     ]
 

@@ -87,7 +87,9 @@ class CameraConfig:
     """A level pinhole camera on the robot (default: the MYNT EYE S1030 preset).
 
     The intrinsics follow from ``hfov_deg`` with square pixels and the principal point at the
-    image centre (``width_px / 2``, ``height_px / 2``) unless overridden; read the resolved
+    image centre ``((width_px - 1) / 2, (height_px - 1) / 2)`` (OpenCV pixel coordinates, pixel
+    centres at integers: the default of every tau computation, :mod:`taunav.pipeline.stages`)
+    unless overridden; read the resolved
     values from :attr:`fx_px`, :attr:`fy_px`, :attr:`cx_px`, :attr:`cy_px`. The overrides are
     kept as given, so ``dataclasses.replace(camera, hfov_deg=...)`` re-derives the focal length.
 
@@ -100,8 +102,9 @@ class CameraConfig:
         mount_height_m: Height of the optical centre above the floor.
         focal_x_px: Override of the horizontal focal length, pixels; None derives it.
         focal_y_px: Override of the vertical focal length; None means equal to fx (square).
-        principal_x_px: Override of the principal point's column; None means width_px / 2.
-        principal_y_px: Override of the principal point's row; None means height_px / 2.
+        principal_x_px: Override of the principal point's column; None means the image centre,
+            (width_px - 1) / 2.
+        principal_y_px: Override of the principal point's row; None means (height_px - 1) / 2.
     """
 
     width_px: int = 752
@@ -168,19 +171,23 @@ class CameraConfig:
 
     @property
     def cx_px(self) -> float:
-        """Principal point column, pixels (width / 2 unless overridden)."""
-        return 0.5 * self.width_px if self.principal_x_px is None else self.principal_x_px
+        """Principal point column, pixels ((width - 1) / 2 unless overridden)."""
+        return 0.5 * (self.width_px - 1) if self.principal_x_px is None else self.principal_x_px
 
     @property
     def cy_px(self) -> float:
-        """Principal point row, pixels (height / 2 unless overridden)."""
-        return 0.5 * self.height_px if self.principal_y_px is None else self.principal_y_px
+        """Principal point row, pixels ((height - 1) / 2 unless overridden)."""
+        return 0.5 * (self.height_px - 1) if self.principal_y_px is None else self.principal_y_px
 
     @property
     def vfov_deg(self) -> float:
-        """Vertical field of view implied by the intrinsics, degrees (edge to edge)."""
-        top = math.atan(self.cy_px / self.fy_px)
-        bottom = math.atan((self.height_px - self.cy_px) / self.fy_px)
+        """Vertical field of view implied by the intrinsics, degrees (edge to edge).
+
+        The image's top edge is half a pixel above row 0's centre, its bottom edge half a pixel
+        below the last row's.
+        """
+        top = math.atan((self.cy_px + 0.5) / self.fy_px)
+        bottom = math.atan((self.height_px - 0.5 - self.cy_px) / self.fy_px)
         return math.degrees(top + bottom)
 
     @property
