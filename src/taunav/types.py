@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from enum import Enum
 from typing import TYPE_CHECKING, Final
 
 import numpy as np
@@ -22,7 +23,9 @@ __all__ = [
     "Command",
     "FloatArray",
     "FlowField",
+    "Pose2D",
     "RoiTaus",
+    "Side",
     "check_command",
 ]
 
@@ -233,3 +236,47 @@ def check_command(command: Command | tuple[float, float] | npt.ArrayLike) -> Com
         msg = f"command: expected 2 numbers (speed_mps, yaw_rate_radps), got {pair.size}"
         raise InputError(msg)
     return Command(float(pair[0]), float(pair[1]))
+
+
+class Side(Enum):
+    """Side of the robot (image left = robot left)."""
+
+    LEFT = "left"
+    RIGHT = "right"
+
+    @property
+    def sign(self) -> float:
+        """+1 for LEFT, -1 for RIGHT: the sign of a yaw rate that turns towards this side."""
+        return 1.0 if self is Side.LEFT else -1.0
+
+    @property
+    def other(self) -> Side:
+        """The opposite side."""
+        return Side.RIGHT if self is Side.LEFT else Side.LEFT
+
+
+@dataclass(frozen=True)
+class Pose2D:
+    """Planar pose in the world frame (metres; heading in radians, counter-clockwise from +x).
+
+    Raises:
+        InputError: If a value is not a finite number.
+    """
+
+    x_m: float
+    y_m: float
+    theta_rad: float
+
+    def __post_init__(self) -> None:
+        for name in ("x_m", "y_m", "theta_rad"):
+            value: object = getattr(self, name)
+            number = (
+                float(value)
+                if isinstance(value, (int, float, np.integer, np.floating))
+                and not isinstance(value, bool)
+                else math.nan
+            )
+            if not math.isfinite(number):
+                msg = f"Pose2D.{name}: expected a finite number, got {value!r}"
+                raise InputError(msg)
+            object.__setattr__(self, name, number)

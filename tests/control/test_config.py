@@ -8,7 +8,7 @@ from dataclasses import replace
 import pytest
 
 from taunav.config import apply_overrides, config_keys, config_to_dict, parse_set_options
-from taunav.control.config import (
+from taunav.config.control import (
     ControllerConfig,
     LawsConfig,
     ObstacleConfig,

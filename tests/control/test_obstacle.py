@@ -7,7 +7,7 @@ from dataclasses import replace
 
 import pytest
 
-from taunav.control.config import ObstacleConfig, ObstacleOffset
+from taunav.config.control import ObstacleConfig, ObstacleOffset
 from taunav.control.laws import Side
 from taunav.control.obstacle import (
     ObstacleAction,

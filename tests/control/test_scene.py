@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from taunav.control.config import SceneConfig
+from taunav.config.control import SceneConfig
 from taunav.control.laws import Side
 from taunav.control.scene import (
     Scene,

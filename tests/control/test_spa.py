@@ -12,7 +12,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from taunav.control.config import (
+from taunav.config.control import (
     ControllerConfig,
     LawsConfig,
     ObstacleConfig,

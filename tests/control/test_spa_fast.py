@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from taunav.control.config import ControllerConfig, ObstacleConfig, SpaConfig
+from taunav.config.control import ControllerConfig, ObstacleConfig, SpaConfig
 from taunav.control.spa import SpaController
 from taunav.types import FlowField, RoiTaus
 

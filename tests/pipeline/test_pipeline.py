@@ -9,6 +9,7 @@ import pytest
 
 from taunav.errors import ConfigError, InputError
 from taunav.perception import FrameSamples, LayoutPreset, RoiLayout, TauFilterConfig
+from taunav.perception.intrinsics import CameraIntrinsics
 from taunav.pipeline import (
     ControlStage,
     FlowStage,
@@ -18,7 +19,6 @@ from taunav.pipeline import (
     flow_at_wire_precision,
 )
 from taunav.ros.convert import flow_from_wire, flow_to_wire, samples_from_wire, taus_to_wire
-from taunav.ros.intrinsics import CameraIntrinsics
 from taunav.types import FlowField
 
 from ..perception.synth import texture, zoom

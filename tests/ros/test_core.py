@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 
 import taunav.sim
 from taunav import InputError, RoiTaus
-from taunav.control.config import ControllerConfig
+from taunav.config.control import ControllerConfig
 from taunav.control.scene import Scene
 from taunav.control.spa import Phase
 from taunav.experiments.episode import run_config

@@ -8,7 +8,7 @@ import pytest
 
 from taunav import ConfigError
 from taunav.config import config_keys
-from taunav.control.config import ControllerConfig
+from taunav.config.control import ControllerConfig
 from taunav.experiments.episode import RunConfig
 from taunav.perception.flow import TrackerMode
 from taunav.ros.core import (

@@ -13,7 +13,7 @@ import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from taunav.errors import WorldError
+from taunav.errors import InputError, WorldError
 from taunav.sim.world import (
     START_CLEARANCE_M,
     Box,
@@ -419,8 +419,8 @@ def test_dataclasses_validate_direct_construction() -> None:
         Wall(((0.0, 0.0), (0.0, 0.0)), Texture(TextureKind.UNIFORM))
     with pytest.raises(WorldError, match=r"World.walls: expected at least one surface"):
         World("empty", "", Pose2D(0.0, 0.0, 0.0))
-    with pytest.raises(WorldError, match=r"Pose2D.theta_rad: expected a number"):
-        Pose2D(0.0, 0.0, math.nan)
+    with pytest.raises(InputError, match=r"Pose2D.theta_rad: expected a finite number"):
+        Pose2D(0.0, 0.0, math.nan)  # a base type (taunav.types): an input error
 
 
 # -- geometry helpers ---------------------------------------------------------------------------

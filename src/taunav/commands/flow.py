@@ -36,7 +36,7 @@ if TYPE_CHECKING:
     import numpy.typing as npt
 
     from taunav.experiments.episode import RunConfig
-    from taunav.ros.intrinsics import CameraIntrinsics
+    from taunav.perception.intrinsics import CameraIntrinsics
     from taunav.types import RoiTaus
 
 __all__ = ["CSV_COLUMNS", "add_arguments", "main"]
@@ -186,7 +186,7 @@ class _Setup(NamedTuple):
 def _setup(args: argparse.Namespace) -> _Setup:
     """The configuration, principal point and intrinsics the options ask for."""
     from taunav.experiments.episode import run_config
-    from taunav.ros.intrinsics import load_intrinsics_yaml
+    from taunav.perception.intrinsics import load_intrinsics_yaml
 
     overrides = _perception_overrides(args)
     config = run_config(overrides)
@@ -246,7 +246,7 @@ def _run(args: argparse.Namespace) -> int:
     from taunav.io.atomic import atomic_path
     from taunav.io.video import VideoWriter
     from taunav.perception import FeatureTracker, RoiLayout, annotate_frame, roi_taus_from_flow
-    from taunav.ros.intrinsics import undistort_flow
+    from taunav.perception.intrinsics import undistort_flow
 
     setup = _setup(args)
     config, principal_point, intrinsics = setup.config, setup.principal_point, setup.intrinsics

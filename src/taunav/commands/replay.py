@@ -84,7 +84,7 @@ def main(args: argparse.Namespace) -> int:
     try:
         from taunav.experiments.episode import run_config
         from taunav.experiments.replay import replay_bag
-        from taunav.ros.intrinsics import load_intrinsics_yaml
+        from taunav.perception.intrinsics import load_intrinsics_yaml
 
         config = run_config(overrides_from_args(args))
         intrinsics = None if args.camera_info is None else load_intrinsics_yaml(args.camera_info)

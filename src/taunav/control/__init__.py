@@ -7,12 +7,12 @@ Pure code: region taus in, velocity commands out, on an explicit clock (thesis c
 - :mod:`taunav.control.scene`: corridor / turn / single wall / obstacle / lost, with hysteresis.
 - :mod:`taunav.control.obstacle`: the obstacle-ahead manoeuvre (ch. 8.4, fig. 8.16).
 - :mod:`taunav.control.spa`: Algorithm 1, and a continuous mode for comparison.
-- :mod:`taunav.control.config`: the configuration tree ``ControllerConfig``.
+- :mod:`taunav.config.control`: the configuration tree ``ControllerConfig``.
 """
 
 from __future__ import annotations
 
-from taunav.control.config import (
+from taunav.config.control import (
     ControllerConfig,
     LawsConfig,
     ObstacleConfig,

@@ -28,6 +28,7 @@ from enum import Enum
 from typing import TYPE_CHECKING, Final
 
 from taunav.errors import InputError
+from taunav.types import Side
 
 if TYPE_CHECKING:
     from taunav.types import RoiTaus
@@ -52,23 +53,6 @@ TAU_LIMIT_S: Final = 1.0e6
 
 #: Gains above this are certainly a mistake (1 s of tau difference -> 1e6 rad/s).
 _GAIN_LIMIT: Final = 1.0e6
-
-
-class Side(Enum):
-    """Side of the robot (image left = robot left)."""
-
-    LEFT = "left"
-    RIGHT = "right"
-
-    @property
-    def sign(self) -> float:
-        """+1 for LEFT, -1 for RIGHT: the sign of a yaw rate that turns towards this side."""
-        return 1.0 if self is Side.LEFT else -1.0
-
-    @property
-    def other(self) -> Side:
-        """The opposite side."""
-        return Side.RIGHT if self is Side.LEFT else Side.LEFT
 
 
 class BalancingForm(Enum):

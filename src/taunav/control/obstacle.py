@@ -32,13 +32,13 @@ from dataclasses import dataclass, replace
 from enum import Enum
 from typing import TYPE_CHECKING, Final
 
-from taunav.control.config import ObstacleOffset
+from taunav.config.control import ObstacleOffset
 from taunav.control.laws import Side, saturate_yaw_rate, single_wall, single_wall_region
 from taunav.control.scene import Scene
 from taunav.errors import InputError
 
 if TYPE_CHECKING:
-    from taunav.control.config import ObstacleConfig
+    from taunav.config.control import ObstacleConfig
     from taunav.types import RoiTaus
 
 __all__ = [

@@ -25,7 +25,7 @@ from taunav.control.laws import BalancingForm, Side, balancing_form, single_wall
 from taunav.errors import InputError
 
 if TYPE_CHECKING:
-    from taunav.control.config import SceneConfig
+    from taunav.config.control import SceneConfig
     from taunav.types import RoiTaus
 
 __all__ = [

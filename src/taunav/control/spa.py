@@ -40,7 +40,8 @@ from dataclasses import dataclass
 from enum import Enum
 from typing import TYPE_CHECKING, Any, Final, Protocol
 
-from taunav.control.config import ControllerConfig, LawsConfig, SingleWallSetpoint, at_speed
+from taunav.config.control import ControllerConfig, LawsConfig, SingleWallSetpoint, at_speed
+from taunav.config.run import DEFAULT_SPEED_MPS
 from taunav.control.laws import (
     TAU_LIMIT_S,
     saturate_speed,
@@ -74,8 +75,6 @@ __all__ = [
     "choose_yaw_rate",
 ]
 
-#: Forward speed when the caller gives none, m/s (thesis 3.2.1).
-DEFAULT_SPEED_MPS: Final = 0.5
 
 #: Stamps are floats (k / 60 is not exact) and a flow interval crosses the wire as float32
 #: (OpticalFlow.dt: up to ~2e-9 s off at 30 Hz): a phase ends, and a field counts as inside

@@ -19,27 +19,15 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from taunav.config import apply_overrides, config_to_dict
-from taunav.control.config import (
-    ControllerConfig,
-    LawsConfig,
-    ObstacleConfig,
-    SafetyConfig,
-    SceneConfig,
-    SpaConfig,
-)
-from taunav.errors import ConfigError
+from taunav.config import config_to_dict
+from taunav.config.run import RunConfig, SimConfig, run_config
 from taunav.experiments.metrics import EpisodeMetrics
 from taunav.io.atomic import write_text_atomic
 from taunav.io.video import VideoWriter
 from taunav.perception.draw import annotate_frame
-from taunav.perception.flow import TrackerConfig
-from taunav.perception.roi import LayoutPreset, TauFilterConfig
-from taunav.pipeline import Pipeline, PipelineConfig
-from taunav.sim.camera import CameraConfig
+from taunav.pipeline import Pipeline
 from taunav.sim.env import make
-from taunav.sim.renderer import MipFilter, Renderer, RenderOptions
-from taunav.sim.robot import RobotConfig
+from taunav.sim.renderer import Renderer, RenderOptions
 from taunav.sim.world import World, load_world
 from taunav.types import REGION_NAMES, RoiTaus
 from taunav.viewer.observer import ObservedFrame
@@ -59,110 +47,6 @@ TRAJECTORY_COLUMNS = (
     "t_s", "x_m", "y_m", "theta_rad", "speed_mps", "yaw_rate_radps", "mode", "phase",
     "clearance_m", *(f"tau_{name}_s" for name in REGION_NAMES),
 )  # fmt: skip
-
-
-@dataclass(frozen=True)
-class SimConfig:
-    """Simulator options of a run.
-
-    Attributes:
-        physics_hz: Maximum physics step rate.
-        time_limit_s: Episode time limit; 0 = the world's own.
-        skip_unused_frames: Render and track only the frames the controller can use
-            (:meth:`~taunav.control.SpaController.needs_frame`): in Sense-Perceive-Act mode the
-            act phase's frames but its last are physics only. The controller then sees exactly
-            the flow it would otherwise pool, except that the tracker starts afresh at each
-            sense phase instead of carrying its tracks through the act phase. With a video
-            every frame is still rendered, but only these are tracked, so the run is the same
-            with or without camera.mp4. Ignored in continuous mode.
-        mip_filter: The renderer's texture filter (:class:`~taunav.sim.camera.MipFilter`):
-            the default ``linear-u`` blends two mip levels along the surface; ``nearest``
-            fetches one (a little softer, never aliasing) and renders about a third faster,
-            for long sweeps where that matters more than texture fidelity.
-    """
-
-    physics_hz: float = 100.0
-    time_limit_s: float = 0.0
-    skip_unused_frames: bool = True
-    mip_filter: MipFilter = MipFilter.LINEAR_U
-
-    def __post_init__(self) -> None:
-        if not (math.isfinite(self.physics_hz) and self.physics_hz > 0.0):
-            msg = f"sim.physics_hz: expected a positive number, got {self.physics_hz}"
-            raise ConfigError(msg)
-        if not (math.isfinite(self.time_limit_s) and self.time_limit_s >= 0.0):
-            msg = f"sim.time_limit_s: expected >= 0 (0 = the world's), got {self.time_limit_s}"
-            raise ConfigError(msg)
-        skip: object = self.skip_unused_frames  # typed callers cannot get this wrong
-        if not isinstance(skip, bool):
-            msg = f"sim.skip_unused_frames: expected true or false, got {skip!r}"
-            raise ConfigError(msg)
-        mip_filter: object = self.mip_filter
-        if not isinstance(mip_filter, MipFilter):
-            names = ", ".join(f.value for f in MipFilter)
-            msg = f"sim.mip_filter: expected one of {names}, got {mip_filter!r}"
-            raise ConfigError(msg)
-
-
-@dataclass(frozen=True)
-class RunConfig:
-    """Everything that configures a closed-loop run; dotted keys are the ``--set`` keys.
-
-    ``camera.*``, ``robot.*`` (``robot.speed_mps`` is the cruising speed the controller
-    commands), ``spa.*`` are the contract keys of DESIGN.md section 7.
-
-    Attributes:
-        camera: Camera model and mounting.
-        robot: Kinematic model, limits and cruising speed.
-        sim: Physics rate and time limit.
-        perception: Feature tracker.
-        tau: Region filtering (trim, minimum count, early trim).
-        layout: Region layout preset.
-        spa: Sense-Perceive-Act timing.
-        laws: Motion primitive gains.
-        scene: Scene classification thresholds.
-        safety: Lost-perception handling.
-        obstacle: Obstacle avoidance manoeuvre.
-    """
-
-    camera: CameraConfig = field(default_factory=CameraConfig)
-    robot: RobotConfig = field(default_factory=RobotConfig)
-    sim: SimConfig = field(default_factory=SimConfig)
-    perception: TrackerConfig = field(default_factory=TrackerConfig)
-    tau: TauFilterConfig = field(default_factory=TauFilterConfig)
-    layout: LayoutPreset = LayoutPreset.REFERENCE
-    spa: SpaConfig = field(default_factory=SpaConfig)
-    laws: LawsConfig = field(default_factory=LawsConfig)
-    scene: SceneConfig = field(default_factory=SceneConfig)
-    safety: SafetyConfig = field(default_factory=SafetyConfig)
-    obstacle: ObstacleConfig = field(default_factory=ObstacleConfig)
-
-    def controller(self) -> ControllerConfig:
-        """The controller's part of the configuration."""
-        return ControllerConfig(
-            spa=self.spa,
-            laws=self.laws,
-            scene=self.scene,
-            safety=self.safety,
-            obstacle=self.obstacle,
-        )
-
-    def pipeline(self, *, undistort: bool = False) -> PipelineConfig:
-        """The navigation pipeline's part (principal point: ``camera.principal_*_px``)."""
-        return PipelineConfig(
-            perception=self.perception,
-            tau=self.tau,
-            layout=self.layout,
-            controller=self.controller(),
-            speed_mps=self.robot.speed_mps,
-            principal_point_px=(self.camera.principal_x_px, self.camera.principal_y_px),
-            undistort=undistort,
-        )
-
-
-def run_config(overrides: Mapping[str, Any] | None = None) -> RunConfig:
-    """The default :class:`RunConfig` with ``overrides`` (dotted keys or sections) applied."""
-    return apply_overrides(RunConfig(), overrides or {})
 
 
 _NO_TAUS = np.full(len(REGION_NAMES), np.nan)

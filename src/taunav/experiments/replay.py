@@ -46,8 +46,8 @@ if TYPE_CHECKING:
     import numpy.typing as npt
 
     from taunav.experiments.episode import RunConfig
+    from taunav.perception.intrinsics import CameraIntrinsics
     from taunav.ros.convert import OpticalFlowData, TauValuesData
-    from taunav.ros.intrinsics import CameraIntrinsics
     from taunav.types import RoiTaus
     from taunav.viewer.observer import FrameObserver
 

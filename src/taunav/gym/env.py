@@ -18,8 +18,8 @@ import numpy as np
 import numpy.typing as npt
 from gymnasium import spaces
 
+from taunav.config import RunConfig, run_config
 from taunav.errors import ConfigError, InputError
-from taunav.experiments.episode import RunConfig, run_config
 from taunav.gym.progress import ProgressCoordinate, ProgressReference
 from taunav.gym.render import TopDownInset, camera_rgb, inset_side_px
 from taunav.sim.env import make

@@ -20,8 +20,8 @@ if TYPE_CHECKING:
 
     import numpy.typing as npt
 
+    from taunav.config import RunConfig
     from taunav.control.spa import ControlOutput
-    from taunav.experiments.episode import RunConfig
     from taunav.gym.env import ActionArray
     from taunav.perception.roi import RoiLayout
     from taunav.pipeline import PipelineStep

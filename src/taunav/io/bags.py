@@ -46,8 +46,7 @@ import numpy.typing as npt
 
 from taunav.errors import InputError
 from taunav.io.images import decode_compressed, decode_image
-from taunav.sim.world import Pose2D
-from taunav.types import Command, check_command
+from taunav.types import Command, Pose2D, check_command
 
 if TYPE_CHECKING:
     import os

@@ -20,14 +20,13 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from enum import Enum
 from typing import Any, Final
 
 import numpy as np
 import numpy.typing as npt
 
+from taunav.config.perception import LayoutPreset, TauFilterConfig
 from taunav.errors import ConfigError, InputError, did_you_mean
-from taunav.perception.tau import FeaturePosition
 from taunav.types import REGION_NAMES, FloatArray, RoiTaus
 
 __all__ = [
@@ -117,23 +116,6 @@ class Region:
         right = max(left, round(self.x1 * width_px) - 1)
         bottom = max(top, round(self.y1 * height_px) - 1)
         return left, top, right, bottom
-
-
-class LayoutPreset(Enum):
-    """Named region layouts.
-
-    REFERENCE: the five rectangles of the reference implementation (DESIGN.md section 3); the
-    default. EIGHT: eight equal columns over the top 7.5/12 of the image (thesis fig. 8.1 shows
-    eight regions without giving their geometry; columns over the same height as the
-    reference's outer regions keep the floor out and refine the five-region split). Their names,
-    left to right: far_left, mid_left, left, centre_left, centre_right, right, mid_right,
-    far_right; there is no ``centre`` region, so :meth:`RegionTaus.to_roi_taus` reports it
-    missing. STRIPS: five full-height strips of W/5, named as the five regions.
-    """
-
-    REFERENCE = "reference"
-    EIGHT = "eight"
-    STRIPS = "strips"
 
 
 _REFERENCE: Final = (
@@ -298,59 +280,6 @@ def _edges_from_spec(spec: object, *, where: str) -> tuple[float, float, float, 
             raise ConfigError(msg)
         edges.append(float(value))
     return edges[0], edges[1], edges[2], edges[3]
-
-
-@dataclass(frozen=True)
-class TauFilterConfig:
-    """How features become one tau per region (thesis 5.2, Listing 5.1).
-
-    Attributes:
-        trim_fraction: Fraction of the sorted samples dropped at each end: ``int(f * n)`` values
-            at the low and at the high end (Listing 5.1). In [0, 0.5).
-        min_count: A region needs at least this many samples left after trimming, else its tau
-            is missing (NaN). >= 1.
-        early_window_s: Samples whose frame stamp lies less than this after the first frame of
-            the window are trimmed with ``early_trim_fraction`` instead (thesis 5.2: taus at the
-            start of the sense phase still carry rotation). 0 disables it. >= 0.
-        early_trim_fraction: Trim fraction of the early samples, in [0, 0.5).
-        feature_position: Where each feature's p is measured: CURRENT (thesis) or PREVIOUS
-            frame (see :class:`~taunav.perception.tau.FeaturePosition`).
-    """
-
-    trim_fraction: float = 0.15
-    min_count: int = 10
-    early_window_s: float = 0.0
-    early_trim_fraction: float = 0.3
-    feature_position: FeaturePosition = FeaturePosition.CURRENT
-
-    def __post_init__(self) -> None:
-        position: object = self.feature_position  # object: checked at run time
-        if not isinstance(position, FeaturePosition):
-            msg = (
-                "TauFilterConfig.feature_position: expected 'current' or 'previous', "
-                f"got {position!r}"
-            )
-            raise ConfigError(msg)
-        for key in ("trim_fraction", "early_trim_fraction"):
-            value = getattr(self, key)
-            if not (isinstance(value, (int, float)) and 0.0 <= value < 0.5):
-                msg = f"TauFilterConfig.{key}: expected a fraction in [0, 0.5), got {value!r}"
-                raise ConfigError(msg)
-        if isinstance(self.min_count, bool) or not (
-            isinstance(self.min_count, int) and self.min_count >= 1
-        ):
-            msg = f"TauFilterConfig.min_count: expected an integer >= 1, got {self.min_count!r}"
-            raise ConfigError(msg)
-        if not (
-            isinstance(self.early_window_s, (int, float))
-            and math.isfinite(self.early_window_s)
-            and self.early_window_s >= 0.0
-        ):
-            msg = (
-                "TauFilterConfig.early_window_s: expected a finite number of seconds >= 0, "
-                f"got {self.early_window_s!r}"
-            )
-            raise ConfigError(msg)
 
 
 def trim_sorted(values_s: FloatArray, *, fraction: float) -> FloatArray:

@@ -15,12 +15,12 @@ floor(H / 2))``, half a pixel off; give ``principal_point_px`` (e.g. the camera'
 from __future__ import annotations
 
 import math
-from enum import Enum
 from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 import numpy.typing as npt
 
+from taunav.config.perception import FeaturePosition
 from taunav.errors import InputError
 
 if TYPE_CHECKING:
@@ -37,23 +37,6 @@ __all__ = [
 #: Taus above this are treated like zero flow (the feature is still) and dropped; it also keeps
 #: sums of many taus far from overflow.
 MAX_TAU_S = 1.0e9
-
-
-class FeaturePosition(Enum):
-    """Which end of a flow vector p is measured at.
-
-    CURRENT (default): the feature's position in the current frame, as the thesis's Tau
-    Computation node does with the points of the OpticalFlow message (5.2). For an approach at
-    constant speed this yields the tau of the *previous* frame: a wall at depth Z0 -> Z1 over
-    dt gives |p1| / (|p1 - p0| / dt) = Z0 / v, one frame (dt) too large at the current stamp.
-
-    PREVIOUS: the position in the previous frame, ``p - v * dt``. For the same approach this is
-    Z1 / v, exactly the tau at the current frame's stamp (and for an image zoom by s per frame,
-    dt / (s - 1)).
-    """
-
-    CURRENT = "current"
-    PREVIOUS = "previous"
 
 
 class FeatureTaus(NamedTuple):

@@ -26,7 +26,7 @@ if TYPE_CHECKING:
     import numpy as np
     import numpy.typing as npt
 
-    from taunav.ros.intrinsics import CameraIntrinsics
+    from taunav.perception.intrinsics import CameraIntrinsics
 
 __all__ = ["Pipeline", "PipelineStep"]
 

@@ -31,23 +31,25 @@ given (``camera.principal_x_px`` / ``principal_y_px``), else from the image cent
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 
-from taunav.control.config import ControllerConfig
+from taunav.config.run import PipelineConfig, check_optional_point
 from taunav.control.scene import Scene
 from taunav.control.spa import DEFAULT_SPEED_MPS, ControlOutput, Phase, SpaController
-from taunav.errors import ConfigError, InputError
+from taunav.errors import InputError
 from taunav.perception.accumulate import FrameSamples, TauAccumulator, frame_samples
 from taunav.perception.flow import FeatureTracker, TrackerConfig
-from taunav.perception.roi import LayoutPreset, RegionTaus, RoiLayout, TauFilterConfig
-from taunav.ros.intrinsics import CameraIntrinsics, undistort_flow
+from taunav.perception.intrinsics import CameraIntrinsics, undistort_flow
+from taunav.perception.roi import RegionTaus, RoiLayout, TauFilterConfig
 from taunav.types import Command, FlowField
 
 if TYPE_CHECKING:
     import numpy.typing as npt
+
+    from taunav.config.control import ControllerConfig
 
 __all__ = [
     "ControlStage",
@@ -75,66 +77,6 @@ def flow_at_wire_precision(field: FlowField) -> FlowField:
         vy_pxps=_float32(field.vy_pxps),
         stamp_s=field.stamp_s,
     )
-
-
-@dataclass(frozen=True)
-class PipelineConfig:
-    """The sections of the configuration the pipeline uses (``RunConfig.pipeline()``).
-
-    Attributes:
-        perception: Feature tracker (``perception.*``).
-        tau: Region filtering (``tau.*``).
-        layout: Region layout preset (``layout``).
-        controller: Sense-Perceive-Act controller (``spa``, ``laws``, ``scene``, ``safety``,
-            ``obstacle``).
-        speed_mps: Cruising speed the controller commands (``robot.speed_mps``), m/s.
-        principal_point_px: (cx, cy) tau is measured from, pixels, when no intrinsics are known
-            (``camera.principal_x_px``, ``principal_y_px``); a None component (or None) = the
-            image centre along that axis.
-        undistort: Undistort feature positions with the intrinsics' distortion before tau.
-    """
-
-    perception: TrackerConfig = field(default_factory=TrackerConfig)
-    tau: TauFilterConfig = field(default_factory=TauFilterConfig)
-    layout: LayoutPreset = LayoutPreset.REFERENCE
-    controller: ControllerConfig = field(default_factory=ControllerConfig)
-    speed_mps: float = DEFAULT_SPEED_MPS
-    principal_point_px: tuple[float | None, float | None] | None = None
-    undistort: bool = False
-
-    def __post_init__(self) -> None:
-        for name, kind in (
-            ("perception", TrackerConfig),
-            ("tau", TauFilterConfig),
-            ("layout", LayoutPreset),
-            ("controller", ControllerConfig),
-        ):
-            value: object = getattr(self, name)
-            if not isinstance(value, kind):
-                msg = f"PipelineConfig.{name}: expected a {kind.__name__}, got {value!r}"
-                raise ConfigError(msg)
-        object.__setattr__(
-            self, "principal_point_px", _check_point("PipelineConfig", self.principal_point_px)
-        )
-
-
-def _check_point(owner: str, point: object) -> tuple[float | None, float | None] | None:
-    if point is None:
-        return None
-    if not isinstance(point, (tuple, list)) or len(point) != 2:
-        msg = f"{owner}.principal_point_px: expected (cx, cy) in pixels, got {point!r}"
-        raise ConfigError(msg)
-    checked: list[float | None] = []
-    for value in point:
-        if value is None:
-            checked.append(None)
-            continue
-        number = float(value) if isinstance(value, (int, float)) else math.nan
-        if isinstance(value, bool) or not math.isfinite(number):
-            msg = f"{owner}.principal_point_px: expected finite pixels or None, got {point!r}"
-            raise ConfigError(msg)
-        checked.append(number)
-    return checked[0], checked[1]
 
 
 class FlowStage:
@@ -203,7 +145,7 @@ class TauStage:
     ) -> None:
         self._layout = layout
         self._config = config
-        self._fixed_point = _check_point("TauStage", principal_point_px) or (None, None)
+        self._fixed_point = check_optional_point("TauStage", principal_point_px) or (None, None)
         self._undistort = undistort
         self._intrinsics: CameraIntrinsics | None = None
 

@@ -5,7 +5,7 @@
   combined image-to-command node, wire conversions, camera intrinsics and node parameters.
 - :mod:`taunav.ros.convert`: sensor_msgs/Image, OpticalFlow, TauValues and Twist <-> taunav
   values.
-- :mod:`taunav.ros.intrinsics`: principal point from CameraInfo or a calibration YAML.
+- :mod:`taunav.perception.intrinsics`: principal point from CameraInfo or a calibration YAML.
 - :mod:`taunav.ros.params`: the nodes' parameters, derived from the configuration dataclasses.
 - :mod:`taunav.ros.nodes`: the node cores.
 - :mod:`taunav.ros.msgdefs`: ``OpticalFlow.msg`` and ``TauValues.msg`` (``taunav/ros/msg/``).

@@ -1,7 +1,7 @@
 """The middleware-neutral ROS API: node cores, wire conversions, intrinsics and parameters.
 
 Everything the ROS 1 (rospy) and ROS 2 (rclpy) adapters call is importable from here; the code
-lives in :mod:`taunav.ros.convert` (messages <-> taunav values), :mod:`taunav.ros.intrinsics`
+lives in :mod:`taunav.ros.convert` (messages <-> taunav values), :mod:`taunav.perception.intrinsics`
 (CameraInfo / calibration YAML), :mod:`taunav.ros.params` (node parameters) and
 :mod:`taunav.ros.nodes` (the node cores).
 
@@ -13,6 +13,12 @@ Example:
 
 from __future__ import annotations
 
+from taunav.perception.intrinsics import (
+    CameraIntrinsics,
+    intrinsics_from_camera_info,
+    load_intrinsics_yaml,
+    undistort_flow,
+)
 from taunav.ros.convert import (
     SUPPORTED_ENCODINGS,
     CompressedImageData,
@@ -30,12 +36,6 @@ from taunav.ros.convert import (
     split_stamp,
     taus_from_wire,
     taus_to_wire,
-)
-from taunav.ros.intrinsics import (
-    CameraIntrinsics,
-    intrinsics_from_camera_info,
-    load_intrinsics_yaml,
-    undistort_flow,
 )
 from taunav.ros.nodes import (
     TOPICS,

@@ -42,12 +42,13 @@ from typing import TYPE_CHECKING, Any, Final, TypeAlias
 
 import cv2
 
-from taunav.control.config import ControllerConfig
+from taunav.config import RobotConfig, RunConfig
+from taunav.config.control import ControllerConfig
 from taunav.control.spa import ControlOutput, Phase
 from taunav.errors import ConfigError, InputError, TaunavError
-from taunav.experiments.episode import RunConfig
 from taunav.perception.draw import annotate_frame
 from taunav.perception.flow import TrackerConfig
+from taunav.perception.intrinsics import CameraIntrinsics, intrinsics_from_camera_info
 from taunav.perception.roi import LayoutPreset, RoiLayout, TauFilterConfig
 from taunav.perception.tau import check_principal_point
 from taunav.pipeline import (
@@ -72,9 +73,7 @@ from taunav.ros.convert import (
     samples_from_wire,
     taus_to_wire,
 )
-from taunav.ros.intrinsics import CameraIntrinsics, intrinsics_from_camera_info
 from taunav.ros.params import NodeOptions
-from taunav.sim.robot import RobotConfig
 
 if TYPE_CHECKING:
     from collections.abc import Callable, Sequence

@@ -17,14 +17,13 @@ behind a frame (depth, surface ids, world points, geometric tau) is :mod:`taunav
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from enum import Enum
-from typing import TYPE_CHECKING, Any, Final
+from typing import TYPE_CHECKING
 
 import numpy as np
 import numpy.typing as npt
 
-from taunav.errors import ConfigError, InputError
+from taunav.config.camera import CameraConfig, CameraPreset
+from taunav.errors import InputError
 
 if TYPE_CHECKING:
     from taunav.sim.world import Pose2D
@@ -32,174 +31,6 @@ if TYPE_CHECKING:
 __all__ = ["CameraConfig", "CameraPreset", "points_array", "pose_frame", "project_points"]
 
 FloatArray = npt.NDArray[np.float64]
-
-
-class CameraPreset(Enum):
-    """Named cameras (DESIGN.md section 5; thesis tables 9.1 and 9.2)."""
-
-    #: MYNT EYE S1030 (thesis table 9.2, the real robot's camera): 752x480, 122 deg hFOV, 60 Hz.
-    MYNT_S1030 = "mynt-s1030"
-    #: Intel RealSense D435i RGB (thesis table 9.1): 1920x1080, 64 deg hFOV, 30 Hz.
-    REALSENSE_D435I_RGB = "realsense-d435i-rgb"
-    #: The default fields, to be overridden one by one.
-    CUSTOM = "custom"
-
-
-_PRESETS: Final[dict[CameraPreset, dict[str, Any]]] = {
-    CameraPreset.MYNT_S1030: {
-        "width_px": 752,
-        "height_px": 480,
-        "hfov_deg": 122.0,
-        "rate_hz": 60.0,
-    },
-    CameraPreset.REALSENSE_D435I_RGB: {
-        "width_px": 1920,
-        "height_px": 1080,
-        "hfov_deg": 64.0,
-        "rate_hz": 30.0,
-    },
-    CameraPreset.CUSTOM: {},
-}
-
-
-def _config_number(name: str, value: object, *, low: float, high: float | None = None) -> float:
-    """Return value as a float in (low, high), else raise ConfigError naming camera.<name>."""
-    number = math.nan
-    if not isinstance(value, bool) and isinstance(value, int | float | np.integer | np.floating):
-        number = float(value)
-    if not math.isfinite(number) or number <= low or (high is not None and number >= high):
-        bounds = f"in ({low:g}, {high:g})" if high is not None else f"> {low:g}"
-        msg = f"camera.{name}: expected a number {bounds}, got {value!r}"
-        raise ConfigError(msg)
-    return number
-
-
-def _config_size(name: str, value: object) -> int:
-    number = _config_number(name, value, low=1.0, high=16385.0)
-    if number != int(number):
-        msg = f"camera.{name}: expected a whole number of pixels >= 2, got {value!r}"
-        raise ConfigError(msg)
-    return int(number)
-
-
-@dataclass(frozen=True, kw_only=True)
-class CameraConfig:
-    """A level pinhole camera on the robot (default: the MYNT EYE S1030 preset).
-
-    The intrinsics follow from ``hfov_deg`` with square pixels and the principal point at the
-    image centre ``((width_px - 1) / 2, (height_px - 1) / 2)`` (OpenCV pixel coordinates, pixel
-    centres at integers: the default of every tau computation, :mod:`taunav.pipeline.stages`)
-    unless overridden; read the resolved
-    values from :attr:`fx_px`, :attr:`fy_px`, :attr:`cx_px`, :attr:`cy_px`. The overrides are
-    kept as given, so ``dataclasses.replace(camera, hfov_deg=...)`` re-derives the focal length.
-
-    Attributes:
-        width_px: Image width, pixels (CLI key ``camera.width_px``).
-        height_px: Image height, pixels (``camera.height_px``).
-        hfov_deg: Horizontal field of view, degrees, in (0, 180) (``camera.hfov_deg``); not
-            used when ``focal_x_px`` is given.
-        rate_hz: Frame rate.
-        mount_height_m: Height of the optical centre above the floor.
-        focal_x_px: Override of the horizontal focal length, pixels; None derives it.
-        focal_y_px: Override of the vertical focal length; None means equal to fx (square).
-        principal_x_px: Override of the principal point's column; None means the image centre,
-            (width_px - 1) / 2.
-        principal_y_px: Override of the principal point's row; None means (height_px - 1) / 2.
-    """
-
-    width_px: int = 752
-    height_px: int = 480
-    hfov_deg: float = 122.0
-    rate_hz: float = 60.0
-    mount_height_m: float = 0.3
-    focal_x_px: float | None = None
-    focal_y_px: float | None = None
-    principal_x_px: float | None = None
-    principal_y_px: float | None = None
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "width_px", _config_size("width_px", self.width_px))
-        object.__setattr__(self, "height_px", _config_size("height_px", self.height_px))
-        hfov = _config_number("hfov_deg", self.hfov_deg, low=0.0, high=180.0)
-        object.__setattr__(self, "hfov_deg", hfov)
-        object.__setattr__(self, "rate_hz", _config_number("rate_hz", self.rate_hz, low=0.0))
-        mount = _config_number("mount_height_m", self.mount_height_m, low=0.0)
-        object.__setattr__(self, "mount_height_m", mount)
-        for name in ("focal_x_px", "focal_y_px"):
-            if getattr(self, name) is not None:
-                object.__setattr__(self, name, _config_number(name, getattr(self, name), low=0.0))
-        for name in ("principal_x_px", "principal_y_px"):
-            if getattr(self, name) is not None:
-                value = _config_number(name, getattr(self, name), low=-math.inf)
-                object.__setattr__(self, name, value)
-
-    @classmethod
-    def from_preset(cls, preset: CameraPreset | str, **overrides: Any) -> CameraConfig:
-        """A preset's camera with some fields overridden.
-
-        Args:
-            preset: A :class:`CameraPreset` or its value (``"mynt-s1030"``, ...).
-            **overrides: Field values replacing the preset's.
-
-        Raises:
-            ConfigError: On an unknown preset or field, or a bad value.
-        """
-        if not isinstance(preset, CameraPreset):
-            names = [p.value for p in CameraPreset]
-            if preset not in names:
-                msg = f"camera.preset: expected one of {', '.join(names)}, got {preset!r}"
-                raise ConfigError(msg)
-            preset = CameraPreset(preset)
-        fields = set(cls.__dataclass_fields__)
-        unknown = sorted(set(overrides) - fields)
-        if unknown:
-            msg = f"camera.{unknown[0]}: unknown key; expected one of {', '.join(sorted(fields))}"
-            raise ConfigError(msg)
-        return cls(**{**_PRESETS[preset], **overrides})
-
-    @property
-    def fx_px(self) -> float:
-        """Horizontal focal length, pixels: (width / 2) / tan(hfov / 2) unless overridden."""
-        if self.focal_x_px is not None:
-            return self.focal_x_px
-        return 0.5 * self.width_px / math.tan(math.radians(self.hfov_deg) / 2.0)
-
-    @property
-    def fy_px(self) -> float:
-        """Vertical focal length, pixels (square pixels: fx unless overridden)."""
-        return self.fx_px if self.focal_y_px is None else self.focal_y_px
-
-    @property
-    def cx_px(self) -> float:
-        """Principal point column, pixels ((width - 1) / 2 unless overridden)."""
-        return 0.5 * (self.width_px - 1) if self.principal_x_px is None else self.principal_x_px
-
-    @property
-    def cy_px(self) -> float:
-        """Principal point row, pixels ((height - 1) / 2 unless overridden)."""
-        return 0.5 * (self.height_px - 1) if self.principal_y_px is None else self.principal_y_px
-
-    @property
-    def vfov_deg(self) -> float:
-        """Vertical field of view implied by the intrinsics, degrees (edge to edge).
-
-        The image's top edge is half a pixel above row 0's centre, its bottom edge half a pixel
-        below the last row's.
-        """
-        top = math.atan((self.cy_px + 0.5) / self.fy_px)
-        bottom = math.atan((self.height_px - 0.5 - self.cy_px) / self.fy_px)
-        return math.degrees(top + bottom)
-
-    @property
-    def period_s(self) -> float:
-        """Time between frames, 1 / rate_hz."""
-        return 1.0 / self.rate_hz
-
-    def camera_matrix(self) -> FloatArray:
-        """The 3x3 intrinsic matrix K (OpenCV convention)."""
-        return np.array(
-            [[self.fx_px, 0.0, self.cx_px], [0.0, self.fy_px, self.cy_px], [0.0, 0.0, 1.0]]
-        )
 
 
 def pose_frame(pose: Pose2D) -> tuple[FloatArray, FloatArray, FloatArray]:

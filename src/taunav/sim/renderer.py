@@ -13,12 +13,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from enum import Enum
 from typing import TYPE_CHECKING, Any, Final
 
 import numpy as np
 import numpy.typing as npt
 
+from taunav.config.run import MipFilter
 from taunav.errors import ConfigError, InputError
 from taunav.sim.ground_truth import (
     CEILING_ID,
@@ -54,22 +54,6 @@ _CHUNK_TILES: Final = 24
 # ...merged unless splitting saves more than this many sampled pixels (a chunk's few remap
 # and blend calls cost about as much as sampling that many pixels).
 _CHUNK_COST_PX: Final = 2048
-
-
-class MipFilter(Enum):
-    """How the renderer filters textures between mip levels.
-
-    Levels are chosen per image column from the texel footprint along u (along the surface) and
-    along v (up the surface) separately.
-    """
-
-    #: The next coarser level on each axis (never aliases, slightly soft): one texture fetch.
-    NEAREST = "nearest"
-    #: Blend the two nearest levels along u (the axis whose footprint changes fast on walls seen
-    #: at an angle), next coarser level along v: two fetches.
-    LINEAR_U = "linear-u"
-    #: Blend the nearest levels along both axes (full trilinear): four fetches.
-    LINEAR = "linear"
 
 
 @dataclass(frozen=True, kw_only=True)

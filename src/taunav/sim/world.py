@@ -23,6 +23,7 @@ import numpy as np
 import numpy.typing as npt
 
 from taunav.errors import WorldError, did_you_mean
+from taunav.types import Pose2D
 from taunav.yamlio import load_yaml_text
 
 if TYPE_CHECKING:
@@ -323,19 +324,6 @@ class Surface:
     def __post_init__(self) -> None:
         height = _check_number("Surface", "height_m", self.height_m, low=0.0)
         object.__setattr__(self, "height_m", height)
-
-
-@dataclass(frozen=True)
-class Pose2D:
-    """Planar pose: position in metres, heading in radians counter-clockwise from +x."""
-
-    x_m: float
-    y_m: float
-    theta_rad: float
-
-    def __post_init__(self) -> None:
-        for name in ("x_m", "y_m", "theta_rad"):
-            object.__setattr__(self, name, _check_number("Pose2D", name, getattr(self, name)))
 
 
 @dataclass(frozen=True)

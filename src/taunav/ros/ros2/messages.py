@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from taunav.perception.intrinsics import CameraIntrinsics, intrinsics_from_camera_info
 from taunav.ros.convert import (
     CompressedImageData,
     ImageData,
@@ -25,13 +26,12 @@ from taunav.ros.convert import (
     join_stamp,
     split_stamp,
 )
-from taunav.ros.intrinsics import CameraIntrinsics, intrinsics_from_camera_info
 
 if TYPE_CHECKING:
     import numpy.typing as npt
 
     from taunav.ros.ros2.runtime import Ros2
-    from taunav.sim.world import Pose2D
+    from taunav.types import Pose2D
 
 __all__ = [
     "camera_info_from_msg",

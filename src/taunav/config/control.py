@@ -14,8 +14,8 @@ from dataclasses import dataclass, field, replace
 from enum import Enum
 from typing import TypeVar
 
-from taunav.control.laws import Side
 from taunav.errors import ConfigError
+from taunav.types import Side
 
 __all__ = [
     "ControllerConfig",

@@ -1,0 +1,323 @@
+"""Perception sections of the configuration: tracker, region filtering and region layout.
+
+The keys ``perception.*`` (:class:`TrackerConfig`), ``tau.*`` (:class:`TauFilterConfig`) and
+``layout`` (:class:`LayoutPreset`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from enum import Enum
+from typing import Final
+
+from taunav.errors import ConfigError
+
+__all__ = [
+    "Detector",
+    "FbCheck",
+    "FeaturePosition",
+    "LayoutPreset",
+    "LkParams",
+    "TauFilterConfig",
+    "TrackerConfig",
+    "TrackerMode",
+]
+
+
+class TrackerMode(Enum):
+    """How features are kept between frames (module docstring)."""
+
+    THESIS = "thesis"
+    TRACKED = "tracked"
+
+
+class FbCheck(Enum):
+    """Forward-backward consistency check of TRACKED mode.
+
+    Each feature tracked forward p0 -> p1 is tracked back from p1 into the previous frame, and
+    dropped when it lands more than ``fb_threshold_px`` from p0.
+
+    LOCAL (default): the backward track is a full-resolution LK refinement started at p0
+    (OpenCV ``OPTFLOW_USE_INITIAL_FLOW``, ``maxLevel`` 0): it asks whether p0 is a fixed point
+    of the backward problem. About four times cheaper than FULL; on the Middlebury pairs it
+    rejects as many wrong tracks (error > 1 px) and fewer good ones.
+    FULL: the classic check (Kalal et al. 2010): an independent pyramidal backward track.
+    OFF: no check.
+    """
+
+    LOCAL = "local"
+    FULL = "full"
+    OFF = "off"
+
+
+class Detector(Enum):
+    """Feature detector: ORB (thesis 2.3.3), FAST, or Shi-Tomasi (``goodFeaturesToTrack``)."""
+
+    ORB = "orb"
+    FAST = "fast"
+    SHI_TOMASI = "shi-tomasi"
+
+
+@dataclass(frozen=True)
+class LkParams:
+    """Resolved pyramidal Lucas-Kanade options.
+
+    Attributes:
+        window_px: Side of the square search window.
+        max_level: OpenCV ``maxLevel`` (0 = no pyramid; 3 = four images).
+        max_iterations: Iteration cap of the termination criteria.
+        epsilon_px: Convergence threshold of the termination criteria.
+    """
+
+    window_px: int
+    max_level: int
+    max_iterations: int
+    epsilon_px: float
+
+
+_THESIS_LK: Final = LkParams(window_px=15, max_level=3, max_iterations=10, epsilon_px=0.03)
+# Chosen on the Middlebury pairs and a rendered 752x480 looming sequence: windows of 9-21 px and
+# 10 or 30 iterations give the same accuracy there (median EPE 0.05 px), and 9 px with 10
+# iterations is the fastest; a small window also suffers least from the scale change of looming.
+_TRACKED_LK: Final = LkParams(window_px=9, max_level=3, max_iterations=10, epsilon_px=0.03)
+
+
+@dataclass(frozen=True)
+class TrackerConfig:
+    """Options of :class:`FeatureTracker`.
+
+    Attributes:
+        mode: THESIS (re-detect every frame) or TRACKED (keep tracks; default).
+        detector: ORB (default, thesis), FAST or SHI_TOMASI.
+        max_features: Feature budget per vertical strip, left to right; its length is the number
+            of equal-width strips. Default (250, 150, 250), thesis fig. 5.1.
+        lk_window_px: LK window side; None = the mode's default (thesis 15, tracked 9).
+        lk_max_level: OpenCV ``maxLevel``; None = 3 in both modes (the reference's value).
+        lk_max_iterations: None = 10 in both modes (the reference's value).
+        lk_epsilon_px: None = 0.03 in both modes (the reference's value).
+        lk_min_eig_threshold: OpenCV ``minEigThreshold``: LK gives up on a feature whose window
+            has too little texture (OpenCV's default 1e-4).
+        fb_check: TRACKED: kind of forward-backward check (:class:`FbCheck`).
+        fb_threshold_px: TRACKED: largest forward-backward error kept, > 0.
+        redetect_fraction: TRACKED: re-detect a strip when it holds fewer tracks than this
+            fraction of its budget; in (0, 1].
+        redetect_interval_frames: TRACKED: a strip below ``redetect_fraction`` of its budget
+            that still holds at least ``redetect_fraction`` of the tracks its last detection
+            left it with (the texture there cannot fill the budget) is topped up only every
+            this many frames; 1 = on every frame it is low. Sparse textures (the thesis's
+            p = 0.05 walls) keep every strip below half its budget, and detecting there on
+            every frame costs a full detector pass for a handful of new features.
+        orb_levels: ORB: pyramid levels of the detector (OpenCV ``nlevels``), 1-16; default
+            8, OpenCV's and the reference's value. Fewer levels detect faster and find fewer
+            coarse-scale features.
+        min_distance_px: TRACKED: new features keep at least this Chebyshev distance from
+            existing tracks; SHI_TOMASI also uses it as ``minDistance`` between corners.
+        fast_threshold: FAST (and ORB's internal FAST) intensity threshold, 1-254.
+        shi_tomasi_quality: SHI_TOMASI ``qualityLevel``, in (0, 1).
+    """
+
+    mode: TrackerMode = TrackerMode.TRACKED
+    detector: Detector = Detector.ORB
+    max_features: tuple[int, ...] = (250, 150, 250)
+    lk_window_px: int | None = None
+    lk_max_level: int | None = None
+    lk_max_iterations: int | None = None
+    lk_epsilon_px: float | None = None
+    lk_min_eig_threshold: float = 1e-4
+    fb_check: FbCheck = FbCheck.LOCAL
+    fb_threshold_px: float = 0.5
+    redetect_fraction: float = 0.5
+    redetect_interval_frames: int = 10
+    orb_levels: int = 8
+    min_distance_px: int = 5
+    fast_threshold: int = 20
+    shi_tomasi_quality: float = 0.01
+
+    def __post_init__(self) -> None:
+        mode: object = self.mode  # typed object: callers may pass anything at run time
+        if not isinstance(mode, TrackerMode):
+            msg = f"TrackerConfig.mode: expected a TrackerMode, got {mode!r}"
+            raise ConfigError(msg)
+        detector: object = self.detector
+        if not isinstance(detector, Detector):
+            msg = f"TrackerConfig.detector: expected a Detector, got {detector!r}"
+            raise ConfigError(msg)
+        fb_check: object = self.fb_check
+        if not isinstance(fb_check, FbCheck):
+            msg = f"TrackerConfig.fb_check: expected an FbCheck, got {fb_check!r}"
+            raise ConfigError(msg)
+        budget = tuple(self.max_features)
+        if not budget or not all(_is_int(n) and n >= 1 for n in budget):
+            msg = (
+                "TrackerConfig.max_features: expected one positive integer per strip, "
+                f"got {self.max_features!r}"
+            )
+            raise ConfigError(msg)
+        object.__setattr__(self, "max_features", budget)
+        _check_optional_int("lk_window_px", self.lk_window_px, low=3, high=255)
+        _check_optional_int("lk_max_level", self.lk_max_level, low=0, high=10)
+        _check_optional_int("lk_max_iterations", self.lk_max_iterations, low=1, high=10_000)
+        _check_positive("lk_epsilon_px", self.lk_epsilon_px, optional=True)
+        _check_positive("lk_min_eig_threshold", self.lk_min_eig_threshold, optional=False)
+        _check_positive("fb_threshold_px", self.fb_threshold_px, optional=False)
+        if not (_is_number(self.redetect_fraction) and 0.0 < self.redetect_fraction <= 1.0):
+            msg = (
+                "TrackerConfig.redetect_fraction: expected a fraction in (0, 1], "
+                f"got {self.redetect_fraction!r}"
+            )
+            raise ConfigError(msg)
+        # Typed object: None is not optional here, and callers may pass anything at run time.
+        interval: object = self.redetect_interval_frames
+        levels: object = self.orb_levels
+        for name, value, high in (
+            ("redetect_interval_frames", interval, 1_000_000),
+            ("orb_levels", levels, 16),
+        ):
+            if value is None:
+                msg = f"TrackerConfig.{name}: expected an integer in [1, {high}], got None"
+                raise ConfigError(msg)
+            _check_optional_int(name, value, low=1, high=high)
+        _check_optional_int("min_distance_px", self.min_distance_px, low=0, high=1000)
+        _check_optional_int("fast_threshold", self.fast_threshold, low=1, high=254)
+        if not (_is_number(self.shi_tomasi_quality) and 0.0 < self.shi_tomasi_quality < 1.0):
+            msg = (
+                "TrackerConfig.shi_tomasi_quality: expected a number in (0, 1), "
+                f"got {self.shi_tomasi_quality!r}"
+            )
+            raise ConfigError(msg)
+
+    @classmethod
+    def thesis(cls) -> TrackerConfig:
+        """The thesis / reference behaviour: ORB re-detected every frame, reference LK options."""
+        return cls(mode=TrackerMode.THESIS)
+
+    @property
+    def lk(self) -> LkParams:
+        """LK options with the mode's defaults filled in."""
+        base = _THESIS_LK if self.mode is TrackerMode.THESIS else _TRACKED_LK
+        return LkParams(
+            window_px=base.window_px if self.lk_window_px is None else self.lk_window_px,
+            max_level=base.max_level if self.lk_max_level is None else self.lk_max_level,
+            max_iterations=(
+                base.max_iterations if self.lk_max_iterations is None else self.lk_max_iterations
+            ),
+            epsilon_px=base.epsilon_px if self.lk_epsilon_px is None else self.lk_epsilon_px,
+        )
+
+
+def _is_int(value: object) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _is_number(value: object) -> bool:
+    return (
+        isinstance(value, (int, float))
+        and not isinstance(value, bool)
+        and math.isfinite(float(value))
+    )
+
+
+def _check_optional_int(name: str, value: object, *, low: int, high: int) -> None:
+    if value is None:
+        return
+    if isinstance(value, bool) or not (isinstance(value, int) and low <= value <= high):
+        msg = f"TrackerConfig.{name}: expected an integer in [{low}, {high}], got {value!r}"
+        raise ConfigError(msg)
+
+
+def _check_positive(name: str, value: object, *, optional: bool) -> None:
+    if value is None and optional:
+        return
+    if isinstance(value, bool) or not (
+        isinstance(value, (int, float)) and math.isfinite(value) and value > 0.0
+    ):
+        msg = f"TrackerConfig.{name}: expected a finite number > 0, got {value!r}"
+        raise ConfigError(msg)
+
+
+class FeaturePosition(Enum):
+    """Which end of a flow vector p is measured at.
+
+    CURRENT (default): the feature's position in the current frame, as the thesis's Tau
+    Computation node does with the points of the OpticalFlow message (5.2). For an approach at
+    constant speed this yields the tau of the *previous* frame: a wall at depth Z0 -> Z1 over
+    dt gives |p1| / (|p1 - p0| / dt) = Z0 / v, one frame (dt) too large at the current stamp.
+
+    PREVIOUS: the position in the previous frame, ``p - v * dt``. For the same approach this is
+    Z1 / v, exactly the tau at the current frame's stamp (and for an image zoom by s per frame,
+    dt / (s - 1)).
+    """
+
+    CURRENT = "current"
+    PREVIOUS = "previous"
+
+
+class LayoutPreset(Enum):
+    """Named region layouts.
+
+    REFERENCE: the five rectangles of the reference implementation (DESIGN.md section 3); the
+    default. EIGHT: eight equal columns over the top 7.5/12 of the image (thesis fig. 8.1 shows
+    eight regions without giving their geometry; columns over the same height as the
+    reference's outer regions keep the floor out and refine the five-region split). Their names,
+    left to right: far_left, mid_left, left, centre_left, centre_right, right, mid_right,
+    far_right; there is no ``centre`` region, so :meth:`RegionTaus.to_roi_taus` reports it
+    missing. STRIPS: five full-height strips of W/5, named as the five regions.
+    """
+
+    REFERENCE = "reference"
+    EIGHT = "eight"
+    STRIPS = "strips"
+
+
+@dataclass(frozen=True)
+class TauFilterConfig:
+    """How features become one tau per region (thesis 5.2, Listing 5.1).
+
+    Attributes:
+        trim_fraction: Fraction of the sorted samples dropped at each end: ``int(f * n)`` values
+            at the low and at the high end (Listing 5.1). In [0, 0.5).
+        min_count: A region needs at least this many samples left after trimming, else its tau
+            is missing (NaN). >= 1.
+        early_window_s: Samples whose frame stamp lies less than this after the first frame of
+            the window are trimmed with ``early_trim_fraction`` instead (thesis 5.2: taus at the
+            start of the sense phase still carry rotation). 0 disables it. >= 0.
+        early_trim_fraction: Trim fraction of the early samples, in [0, 0.5).
+        feature_position: Where each feature's p is measured: CURRENT (thesis) or PREVIOUS
+            frame (see :class:`~taunav.perception.tau.FeaturePosition`).
+    """
+
+    trim_fraction: float = 0.15
+    min_count: int = 10
+    early_window_s: float = 0.0
+    early_trim_fraction: float = 0.3
+    feature_position: FeaturePosition = FeaturePosition.CURRENT
+
+    def __post_init__(self) -> None:
+        position: object = self.feature_position  # object: checked at run time
+        if not isinstance(position, FeaturePosition):
+            msg = (
+                "TauFilterConfig.feature_position: expected 'current' or 'previous', "
+                f"got {position!r}"
+            )
+            raise ConfigError(msg)
+        for key in ("trim_fraction", "early_trim_fraction"):
+            value = getattr(self, key)
+            if not (isinstance(value, (int, float)) and 0.0 <= value < 0.5):
+                msg = f"TauFilterConfig.{key}: expected a fraction in [0, 0.5), got {value!r}"
+                raise ConfigError(msg)
+        if isinstance(self.min_count, bool) or not (
+            isinstance(self.min_count, int) and self.min_count >= 1
+        ):
+            msg = f"TauFilterConfig.min_count: expected an integer >= 1, got {self.min_count!r}"
+            raise ConfigError(msg)
+        if not (
+            isinstance(self.early_window_s, (int, float))
+            and math.isfinite(self.early_window_s)
+            and self.early_window_s >= 0.0
+        ):
+            msg = (
+                "TauFilterConfig.early_window_s: expected a finite number of seconds >= 0, "
+                f"got {self.early_window_s!r}"
+            )
+            raise ConfigError(msg)

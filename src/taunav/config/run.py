@@ -1,0 +1,227 @@
+"""The whole configuration of a run: every section, and the pipeline's part of it.
+
+:class:`RunConfig` is the tree the dotted keys of ``--set`` / ``--config`` address (the
+machinery is :mod:`taunav.config.overrides`); :class:`PipelineConfig` is what the navigation
+pipeline uses (:meth:`RunConfig.pipeline`), the same on a robot and in the simulator.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from enum import Enum
+from typing import TYPE_CHECKING, Any
+
+from taunav.config.camera import CameraConfig
+from taunav.config.control import (
+    ControllerConfig,
+    LawsConfig,
+    ObstacleConfig,
+    SafetyConfig,
+    SceneConfig,
+    SpaConfig,
+)
+from taunav.config.overrides import apply_overrides
+from taunav.config.perception import LayoutPreset, TauFilterConfig, TrackerConfig
+from taunav.config.robot import RobotConfig
+from taunav.errors import ConfigError
+
+if TYPE_CHECKING:
+    from collections.abc import Mapping
+
+__all__ = [
+    "DEFAULT_SPEED_MPS",
+    "MipFilter",
+    "PipelineConfig",
+    "RunConfig",
+    "SimConfig",
+    "check_optional_point",
+    "run_config",
+]
+
+#: Forward speed of the controller when the caller gives none, m/s (thesis 3.2.1).
+DEFAULT_SPEED_MPS = 0.5
+
+
+class MipFilter(Enum):
+    """How the renderer filters textures between mip levels.
+
+    Levels are chosen per image column from the texel footprint along u (along the surface) and
+    along v (up the surface) separately.
+    """
+
+    #: The next coarser level on each axis (never aliases, slightly soft): one texture fetch.
+    NEAREST = "nearest"
+    #: Blend the two nearest levels along u (the axis whose footprint changes fast on walls seen
+    #: at an angle), next coarser level along v: two fetches.
+    LINEAR_U = "linear-u"
+    #: Blend the nearest levels along both axes (full trilinear): four fetches.
+    LINEAR = "linear"
+
+
+@dataclass(frozen=True)
+class PipelineConfig:
+    """The sections of the configuration the pipeline uses (``RunConfig.pipeline()``).
+
+    Attributes:
+        perception: Feature tracker (``perception.*``).
+        tau: Region filtering (``tau.*``).
+        layout: Region layout preset (``layout``).
+        controller: Sense-Perceive-Act controller (``spa``, ``laws``, ``scene``, ``safety``,
+            ``obstacle``).
+        speed_mps: Cruising speed the controller commands (``robot.speed_mps``), m/s.
+        principal_point_px: (cx, cy) tau is measured from, pixels, when no intrinsics are known
+            (``camera.principal_x_px``, ``principal_y_px``); a None component (or None) = the
+            image centre along that axis.
+        undistort: Undistort feature positions with the intrinsics' distortion before tau.
+    """
+
+    perception: TrackerConfig = field(default_factory=TrackerConfig)
+    tau: TauFilterConfig = field(default_factory=TauFilterConfig)
+    layout: LayoutPreset = LayoutPreset.REFERENCE
+    controller: ControllerConfig = field(default_factory=ControllerConfig)
+    speed_mps: float = DEFAULT_SPEED_MPS
+    principal_point_px: tuple[float | None, float | None] | None = None
+    undistort: bool = False
+
+    def __post_init__(self) -> None:
+        for name, kind in (
+            ("perception", TrackerConfig),
+            ("tau", TauFilterConfig),
+            ("layout", LayoutPreset),
+            ("controller", ControllerConfig),
+        ):
+            value: object = getattr(self, name)
+            if not isinstance(value, kind):
+                msg = f"PipelineConfig.{name}: expected a {kind.__name__}, got {value!r}"
+                raise ConfigError(msg)
+        point = check_optional_point("PipelineConfig", self.principal_point_px)
+        object.__setattr__(self, "principal_point_px", point)
+
+
+def check_optional_point(owner: str, point: object) -> tuple[float | None, float | None] | None:
+    """A principal point override: None, or (cx, cy) with each a finite pixel value or None.
+
+    Raises:
+        ConfigError: Naming ``owner``, for anything else.
+    """
+    if point is None:
+        return None
+    if not isinstance(point, (tuple, list)) or len(point) != 2:
+        msg = f"{owner}.principal_point_px: expected (cx, cy) in pixels, got {point!r}"
+        raise ConfigError(msg)
+    checked: list[float | None] = []
+    for value in point:
+        if value is None:
+            checked.append(None)
+            continue
+        number = float(value) if isinstance(value, (int, float)) else math.nan
+        if isinstance(value, bool) or not math.isfinite(number):
+            msg = f"{owner}.principal_point_px: expected finite pixels or None, got {point!r}"
+            raise ConfigError(msg)
+        checked.append(number)
+    return checked[0], checked[1]
+
+
+@dataclass(frozen=True)
+class SimConfig:
+    """Simulator options of a run.
+
+    Attributes:
+        physics_hz: Maximum physics step rate.
+        time_limit_s: Episode time limit; 0 = the world's own.
+        skip_unused_frames: Render and track only the frames the controller can use
+            (:meth:`~taunav.control.SpaController.needs_frame`): in Sense-Perceive-Act mode the
+            act phase's frames but its last are physics only. The controller then sees exactly
+            the flow it would otherwise pool, except that the tracker starts afresh at each
+            sense phase instead of carrying its tracks through the act phase. With a video
+            every frame is still rendered, but only these are tracked, so the run is the same
+            with or without camera.mp4. Ignored in continuous mode.
+        mip_filter: The renderer's texture filter (:class:`~taunav.sim.camera.MipFilter`):
+            the default ``linear-u`` blends two mip levels along the surface; ``nearest``
+            fetches one (a little softer, never aliasing) and renders about a third faster,
+            for long sweeps where that matters more than texture fidelity.
+    """
+
+    physics_hz: float = 100.0
+    time_limit_s: float = 0.0
+    skip_unused_frames: bool = True
+    mip_filter: MipFilter = MipFilter.LINEAR_U
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.physics_hz) and self.physics_hz > 0.0):
+            msg = f"sim.physics_hz: expected a positive number, got {self.physics_hz}"
+            raise ConfigError(msg)
+        if not (math.isfinite(self.time_limit_s) and self.time_limit_s >= 0.0):
+            msg = f"sim.time_limit_s: expected >= 0 (0 = the world's), got {self.time_limit_s}"
+            raise ConfigError(msg)
+        skip: object = self.skip_unused_frames  # typed callers cannot get this wrong
+        if not isinstance(skip, bool):
+            msg = f"sim.skip_unused_frames: expected true or false, got {skip!r}"
+            raise ConfigError(msg)
+        mip_filter: object = self.mip_filter
+        if not isinstance(mip_filter, MipFilter):
+            names = ", ".join(f.value for f in MipFilter)
+            msg = f"sim.mip_filter: expected one of {names}, got {mip_filter!r}"
+            raise ConfigError(msg)
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """Everything that configures a closed-loop run; dotted keys are the ``--set`` keys.
+
+    ``camera.*``, ``robot.*`` (``robot.speed_mps`` is the cruising speed the controller
+    commands), ``spa.*`` are the contract keys of DESIGN.md section 7.
+
+    Attributes:
+        camera: Camera model and mounting.
+        robot: Kinematic model, limits and cruising speed.
+        sim: Physics rate and time limit.
+        perception: Feature tracker.
+        tau: Region filtering (trim, minimum count, early trim).
+        layout: Region layout preset.
+        spa: Sense-Perceive-Act timing.
+        laws: Motion primitive gains.
+        scene: Scene classification thresholds.
+        safety: Lost-perception handling.
+        obstacle: Obstacle avoidance manoeuvre.
+    """
+
+    camera: CameraConfig = field(default_factory=CameraConfig)
+    robot: RobotConfig = field(default_factory=RobotConfig)
+    sim: SimConfig = field(default_factory=SimConfig)
+    perception: TrackerConfig = field(default_factory=TrackerConfig)
+    tau: TauFilterConfig = field(default_factory=TauFilterConfig)
+    layout: LayoutPreset = LayoutPreset.REFERENCE
+    spa: SpaConfig = field(default_factory=SpaConfig)
+    laws: LawsConfig = field(default_factory=LawsConfig)
+    scene: SceneConfig = field(default_factory=SceneConfig)
+    safety: SafetyConfig = field(default_factory=SafetyConfig)
+    obstacle: ObstacleConfig = field(default_factory=ObstacleConfig)
+
+    def controller(self) -> ControllerConfig:
+        """The controller's part of the configuration."""
+        return ControllerConfig(
+            spa=self.spa,
+            laws=self.laws,
+            scene=self.scene,
+            safety=self.safety,
+            obstacle=self.obstacle,
+        )
+
+    def pipeline(self, *, undistort: bool = False) -> PipelineConfig:
+        """The navigation pipeline's part (principal point: ``camera.principal_*_px``)."""
+        return PipelineConfig(
+            perception=self.perception,
+            tau=self.tau,
+            layout=self.layout,
+            controller=self.controller(),
+            speed_mps=self.robot.speed_mps,
+            principal_point_px=(self.camera.principal_x_px, self.camera.principal_y_px),
+            undistort=undistort,
+        )
+
+
+def run_config(overrides: Mapping[str, Any] | None = None) -> RunConfig:
+    """The default :class:`RunConfig` with ``overrides`` (dotted keys or sections) applied."""
+    return apply_overrides(RunConfig(), overrides or {})
