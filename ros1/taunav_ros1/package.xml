@@ -18,6 +18,7 @@
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>nav_msgs</exec_depend>  <!-- the simulator node's odom -->
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>taunav_msgs</exec_depend>
 </package>

@@ -25,8 +25,12 @@ setup(
     license="BSD-2-Clause",
     entry_points={
         "console_scripts": [
-            f"{name} = taunav.ros.ros2.nodes:{name}_main"
-            for name in ("flow", "tau", "controller", "combined", "sim")
+            "flow = taunav.ros.ros2.nodes:flow_main",
+            "tau = taunav.ros.ros2.nodes:tau_main",
+            "controller = taunav.ros.ros2.nodes:controller_main",
+            "combined = taunav.ros.ros2.nodes:combined_main",
+            # The only executable that imports the simulator.
+            "sim = taunav.ros.ros2.sim_node:sim_main",
         ],
     },
 )

@@ -592,10 +592,13 @@ def test_private_parameters_defaults_remaps_and_a_refused_value(
 
 def test_sim_paces_itself_and_resets_with_a_clock_that_never_goes_back(graph: Ros1Graph) -> None:
     """Real-time mode at 4x, 1 s episodes, on_done: reset (no controller: the robot stands)."""
+    from nav_msgs.msg import Odometry  # noqa: PLC0415  # python3-nav-msgs, for the sim node
+
     ns = "/pace"
     episodes: list[dict[str, Any]] = []
     clocks: list[float] = []
     images = Listener(f"{ns}/front/image_raw", Image)
+    odom = Listener(f"{ns}/odom", Odometry)
     episode = rospy.Subscriber(
         f"{ns}/taunav/sim/episode", String, lambda m: episodes.append(json.loads(m.data))
     )
@@ -614,9 +617,16 @@ def test_sim_paces_itself_and_resets_with_a_clock_that_never_goes_back(graph: Ro
         rate_hz = (len(images.snapshot()) - frames_before) / (time.monotonic() - started)
     finally:
         images.close()
+        odom.close()
         episode.unregister()
         clock.unregister()
         sim.stop()
+    # The ground truth on odom (nav_msgs/Odometry, as the ROS 2 node), at the frames' stamps.
+    poses = odom.snapshot()
+    assert poses
+    assert (poses[0].header.frame_id, poses[0].child_frame_id) == ("odom", "base_link")
+    assert {_stamp_s(m) for m in poses[:20]} <= {_stamp_s(m) for m in images.snapshot()}
+    assert poses[-1].twist.twist.linear.x == 0.0  # nobody commands: cmd_timeout_s stops it
     # A 1 s time limit at 30 Hz is 30 frames after the reset frame: 31 frames, 1.0 s.
     assert [e["seed"] for e in episodes[:2]] == [0, 1]
     assert all(e["frames"] == 31 and e["truncated"] for e in episodes[:2]), episodes

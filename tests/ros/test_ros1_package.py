@@ -16,6 +16,7 @@ import yaml
 
 from taunav.ros.core import NODE_PARAMETERS
 from taunav.ros.msgdefs import MSG_NAMES, msg_text
+from taunav.ros.options import SIM_OPTIONS, SimOnDone
 from taunav.ros.ros1 import nodes
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -83,7 +84,11 @@ def test_defaults_file_sets_the_sim_to_the_design_camera() -> None:
     assert sim["camera"]["hfov_deg"] == 122.0
     assert sim["camera"]["rate_hz"] == 60.0
     assert sim["world"] == "corridor"
-    assert sim["lockstep"] is False
+    assert sim["lockstep"] is False  # real time by default, as Gazebo
+    # The simulator's options: the same names and defaults as the ROS 2 node's parameters.
+    assert {k: v for k, v in sim.items() if k in SIM_OPTIONS} == {
+        name: spec.default for name, spec in SIM_OPTIONS.items()
+    }
 
 
 def test_launch_file_starts_only_scripts_that_exist_and_are_executable() -> None:
@@ -141,7 +146,7 @@ def test_param_names_follow_the_private_namespace_convention() -> None:
     assert nodes.param_name("spa.alpha_s") == "~spa/alpha_s"
     assert nodes.param_name("layout") == "~layout"
     assert nodes.param_value((250, 150, 250)) == [250, 150, 250]
-    assert nodes.param_value(nodes.SimOnDone.RESET) == "reset"
+    assert nodes.param_value(SimOnDone.RESET) == "reset"
     assert nodes.param_value(None) is None
 
 

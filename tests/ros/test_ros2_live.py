@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import array
 import itertools
+import json
 import math
 import os
 import signal
@@ -44,15 +45,15 @@ from taunav.ros.ros2.messages import (
     taus_to_msg,
 )
 from taunav.ros.ros2.nodes import (
-    ODOM_TOPIC,
     CombinedNode,
     ControllerNode,
     FlowNode,
-    SimNode,
     TauNode,
     combined_main,
 )
 from taunav.ros.ros2.runtime import find_msgs_prefix
+from taunav.ros.ros2.sim_node import ODOM_TOPIC, SimNode
+from taunav.ros.sim_core import SIM_TOPICS
 from tests.ros.ros2_support import HEIGHT, LOW_RES, WIDTH, Probe, Spinner, image_msgs, wait_until
 from tests.ros.same_commands import (
     after_first_flow,
@@ -97,6 +98,12 @@ class Graph:
         for shell in self.shells:
             shell.destroy()
         self.probe.node.destroy_node()
+
+
+def _string_type() -> Any:
+    from std_msgs.msg import String  # noqa: PLC0415  # only once rclpy is known to load
+
+    return String
 
 
 def _log_type() -> Any:
@@ -227,9 +234,9 @@ def test_compressed_images_and_the_real_time_sim(graph: Graph) -> None:
     assert len(flows) == 3
     assert flows.snapshot()[0].width == WIDTH
 
-    # Real time: frames keep coming with no controller answering (lock-step would wait
-    # answer_timeout_s for each one and count it as a timeout).
-    sim = graph.start(SimNode, parameter_overrides={**LOW_RES, "sim_node.lockstep": False})
+    # Real time (the default): frames keep coming with no controller answering (lock-step
+    # would wait lockstep_timeout_s for each one and count it as a timeout).
+    sim = graph.start(SimNode, parameter_overrides={**LOW_RES, "lockstep": False})
     images = probe.listen(TOPICS["image"], ros.Image, sensor=True)
     wait_until(lambda: sim.status().frames >= 10, timeout_s=10.0, what="real-time frames")
     status = sim.status()
@@ -248,9 +255,12 @@ def _taus32(data: TauValuesData) -> tuple[float, ...]:
 def test_closed_loop_with_the_sim_node_drives_down_the_corridor(graph: Graph) -> None:
     ros = graph.ros
     odom = graph.probe.listen(ODOM_TOPIC, ros.Odometry)
+    episodes = graph.probe.listen(SIM_TOPICS["episode"], _string_type())
     # Ten simulated seconds at 30 Hz, lock-step: the sim renders the next frame when the
     # controller answered the last one.
-    sim = graph.start(SimNode, parameter_overrides={**LOW_RES, "sim.time_limit_s": 10.0})
+    sim = graph.start(
+        SimNode, parameter_overrides={**LOW_RES, "sim.time_limit_s": 10.0, "lockstep": True}
+    )
     for cls in (FlowNode, TauNode, ControllerNode):
         graph.start(cls)
     # Generous: on a loaded 2-core machine each lock-step frame can take a while.
@@ -272,6 +282,11 @@ def test_closed_loop_with_the_sim_node_drives_down_the_corridor(graph: Graph) ->
     wait_until(lambda: len(odom) >= 290, timeout_s=5.0, what="odometry")
     last = odom.snapshot()[-1]
     assert last.pose.pose.position.y == pytest.approx(status.y_m, abs=0.05)
+    # The same JSON summary the ROS 1 node publishes.
+    wait_until(lambda: len(episodes) == 1, timeout_s=5.0, what="the episode summary")
+    summary = json.loads(episodes.snapshot()[0].data)
+    assert (summary["frames"], summary["truncated"], summary["collided"]) == (301, True, False)
+    assert summary["y_m"] == pytest.approx(status.y_m)
 
 
 def test_run_time_parameter_change_takes_effect_and_a_bad_one_is_refused(graph: Graph) -> None:

@@ -9,6 +9,7 @@ real rclpy messages.
 from __future__ import annotations
 
 import ast
+import importlib
 import math
 import os
 import re
@@ -33,6 +34,7 @@ from taunav.ros.core import (
     image_to_array,
 )
 from taunav.ros.msgdefs import MSG_NAMES, msg_text
+from taunav.ros.options import SIM_CONFIG_SECTIONS, SIM_OPTIONS
 from taunav.ros.ros2 import nodes
 from taunav.ros.ros2.messages import (
     camera_info_from_msg,
@@ -48,8 +50,8 @@ from taunav.ros.ros2.messages import (
     twist_from_msg,
     twist_to_msg,
 )
-from taunav.ros.ros2.nodes import SimNodeConfig
 from taunav.ros.ros2.parameters import (
+    SIM_NODE_NAME,
     ImageTransport,
     Ros2Options,
     apply_options,
@@ -82,7 +84,7 @@ def test_parameter_file_is_every_default() -> None:
         "stale: python -m taunav.ros.ros2.parameters > ros2/taunav_ros/config/taunav.yaml"
     )
     document = yaml.safe_load(path.read_text(encoding="utf-8"))
-    assert list(document) == [f"/**/{node}" for node in NODE_NAMES]
+    assert list(document) == [f"/**/{node}" for node in (*NODE_NAMES, SIM_NODE_NAME)]
     controller = document["/**/controller"]["ros__parameters"]
     assert controller["spa"]["alpha_s"] == 0.4  # thesis 3.2.1
     assert controller["ros"]["tick_hz"] == 10.0
@@ -97,20 +99,28 @@ def test_node_parameter_names_are_unique_and_dotted() -> None:
         assert all(re.fullmatch(r"[a-z_]+(\.[a-z_]+)*", n) for n in names), node
 
 
-def _setup_py_entry_points() -> list[str]:
+def _setup_py_entry_points() -> dict[str, str]:
+    """console_scripts of the ament package: executable -> "module:function"."""
     tree = ast.parse((ROS2 / "taunav_ros" / "setup.py").read_text(encoding="utf-8"))
-    tuples = [n for n in ast.walk(tree) if isinstance(n, ast.Tuple)]
-    for node in tuples:
-        values = [e.value for e in node.elts if isinstance(e, ast.Constant)]
-        if set(EXECUTABLES) <= set(values):
-            return [str(v) for v in values]
-    pytest.fail("setup.py: no tuple of the executables")
+    entries = {}
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Constant) and isinstance(node.value, str):
+            match = re.fullmatch(r"(\w+) = ([\w.]+:\w+)", node.value)
+            if match:
+                entries[match.group(1)] = match.group(2)
+    return entries
 
 
 def test_ament_package_executables_exist() -> None:
-    assert _setup_py_entry_points() == list(EXECUTABLES)
-    for name in EXECUTABLES:
-        assert callable(getattr(nodes, f"{name}_main"))
+    entries = _setup_py_entry_points()
+    assert list(entries) == list(EXECUTABLES)
+    for name, target in entries.items():
+        module, function = target.split(":")
+        assert callable(getattr(importlib.import_module(module), function)), name
+        # Only the simulator's executable loads the simulator.
+        assert (module == "taunav.ros.ros2.sim_node") == (name == "sim"), name
+        assert target != "taunav.ros.ros2.nodes:sim_main"
+    assert not hasattr(nodes, "sim_main")
     package = (ROS2 / "taunav_ros" / "package.xml").read_text(encoding="utf-8")
     assert "<build_type>ament_python</build_type>" in package
     assert (ROS2 / "taunav_ros" / "resource" / "taunav_ros").exists()
@@ -126,8 +136,9 @@ def test_launch_file_names_real_executables_nodes_and_topics() -> None:
             kw = {k.arg: k.value for k in call.keywords}
             launched[ast.literal_eval(kw["executable"])] = ast.literal_eval(kw["name"])
     assert launched == {"flow": "optical_flow", "tau": "tau_computation",
-                        "controller": "controller", "combined": "combined"}  # fmt: skip
-    assert set(launched.values()) == set(NODE_NAMES)
+                        "controller": "controller", "combined": "combined",
+                        "sim": SIM_NODE_NAME}  # fmt: skip
+    assert set(launched.values()) == {*NODE_NAMES, SIM_NODE_NAME}
     for key in ("image", "camera_info", "cmd_vel"):
         assert f'"{TOPICS[key]}"' in text  # remapped from the nodes' default topics
 
@@ -181,12 +192,15 @@ def test_adapter_options_validate_with_the_key_in_the_message() -> None:
         apply_options(Ros2Options(), {"ros.tick_rate": 5.0})
 
 
-def test_sim_node_config_validates() -> None:
-    assert SimNodeConfig().world == "corridor"
-    with pytest.raises(ConfigError, match="answer_timeout_s"):
-        SimNodeConfig(answer_timeout_s=0.0)
-    with pytest.raises(ConfigError, match="seed"):
-        SimNodeConfig(seed=-1)
+def test_sim_node_parameters_are_the_shared_table() -> None:
+    # The same names and defaults as the ROS 1 node's private parameters (taunav.ros.options).
+    path = ROS2 / "taunav_ros" / "config" / "taunav.yaml"
+    sim = yaml.safe_load(path.read_text(encoding="utf-8"))["/**/sim"]["ros__parameters"]
+    assert {k: v for k, v in sim.items() if k in SIM_OPTIONS} == {
+        name: spec.default for name, spec in SIM_OPTIONS.items()
+    }
+    assert set(sim) == {*SIM_OPTIONS, *SIM_CONFIG_SECTIONS}
+    assert sim["lockstep"] is False  # real time by default, as Gazebo
 
 
 def test_option_specs_declare_what_each_node_uses() -> None:

@@ -3,7 +3,7 @@
 # "." (spa.alpha_s -> spa/alpha_s); a commented key is unset by default (the mode's default).
 # Generated from the code: python -m taunav.ros.ros1.nodes --defaults (a test checks they agree).
 taunav_flow:
-  image_transport: raw  # raw: sensor_msgs/Image; compressed: <image>/compressed
+  image_transport: raw  # raw (sensor_msgs/Image) or compressed (CompressedImage on <image topic>/compressed). Read at start.
   perception:
     detector: orb  # ORB (default, thesis), FAST or SHI_TOMASI.
     fast_threshold: 20  # FAST (and ORB's internal FAST) intensity threshold, 1-254.
@@ -33,7 +33,7 @@ taunav_tau:
     trim_fraction: 0.15  # Fraction of the sorted samples dropped at each end: int(f * n) values at the low and at the high end (Listing 5.1). In [0, 0.5).
 taunav_controller:
   layout: reference  # Region layout preset.
-  tick_hz: 10.0  # rate of the lost-perception check (stop when no valid taus), Hz
+  tick_hz: 10.0  # Rate of the safety timer of the controller and combined nodes (it stops the robot when perception stops arriving), Hz, in [1, 1000].
   laws:
     c_max_s: 20.0  # Upper clamp of a TAU_AT_SWITCH set-point, seconds, >= c_min_s.
     c_min_s: 0.3  # Lower clamp of a TAU_AT_SWITCH set-point, seconds, > 0.
@@ -89,9 +89,9 @@ taunav_controller:
     min_count: 10  # A region needs at least this many samples left after trimming, else its tau is missing (NaN). >= 1.
     trim_fraction: 0.15  # Fraction of the sorted samples dropped at each end: int(f * n) values at the low and at the high end (Listing 5.1). In [0, 0.5).
 taunav_combined:
-  image_transport: raw  # raw: sensor_msgs/Image; compressed: <image>/compressed
+  image_transport: raw  # raw (sensor_msgs/Image) or compressed (CompressedImage on <image topic>/compressed). Read at start.
   layout: reference  # Region layout preset.
-  tick_hz: 10.0  # rate of the lost-perception check (stop when no valid taus), Hz
+  tick_hz: 10.0  # Rate of the safety timer of the controller and combined nodes (it stops the robot when perception stops arriving), Hz, in [1, 1000].
   laws:
     c_max_s: 20.0  # Upper clamp of a TAU_AT_SWITCH set-point, seconds, >= c_min_s.
     c_min_s: 0.3  # Lower clamp of a TAU_AT_SWITCH set-point, seconds, > 0.
@@ -166,38 +166,40 @@ taunav_combined:
     min_count: 10  # A region needs at least this many samples left after trimming, else its tau is missing (NaN). >= 1.
     trim_fraction: 0.15  # Fraction of the sorted samples dropped at each end: int(f * n) values at the low and at the high end (Listing 5.1). In [0, 0.5).
 taunav_sim:
-  world: corridor  # bundled world id or path to a world .yaml file
-  seed: 0  # episode seed (start noise); the next episode after a reset uses seed + 1
-  lockstep: false  # wait for a cmd_vel after each frame (as fast as the nodes, not real time)
-  lockstep_timeout_s: 0.5  # longest wall-clock wait for a cmd_vel in lockstep mode, s
-  real_time_factor: 1.0  # simulated seconds per wall-clock second when not in lockstep
-  cmd_timeout_s: 0.5  # simulated seconds without cmd_vel after which the robot stops
-  on_done: stop  # when an episode ends: stop, or reset (next episode, seed + 1)
-  frame_id: front_camera  # header frame of the images and camera info
+  world: corridor  # Bundled world id or path to a world .yaml file.
+  seed: 0  # Episode seed (start-pose noise), >= 0; the next episode after a reset uses seed + 1.
+  lockstep: false  # Render the next frame as soon as a cmd_vel answered the last one (or after lockstep_timeout_s without one): a run then depends neither on the machine's speed nor on the nodes', and every frame is processed. False: real time.
+  lockstep_timeout_s: 0.5  # Lock-step: longest wall-clock wait for a cmd_vel after a frame, seconds, > 0 (the first frames of the three-node pipeline get no answer: no flow).
+  real_time_factor: 1.0  # Not in lock-step: simulated seconds per wall-clock second, > 0.
+  cmd_timeout_s: 0.5  # Simulated seconds without a cmd_vel after which the robot stops, as a Jackal's base does when its commands stop, > 0 (inf: hold the last one).
+  on_done: stop  # When an episode ends: stop (publish nothing more), or reset (the next episode, seed + 1, its clock one second after the last frame).
+  publish_clock: true  # Publish each frame's stamp on /clock (for use_sim_time nodes).
+  frame_id: front_camera  # Header frame of the images and camera info.
+  cmd_vel_stamped: false  # Take geometry_msgs/TwistStamped on cmd_vel instead of Twist.
   camera:
-    # focal_x_px:
-    # focal_y_px:
-    height_px: 480
-    hfov_deg: 122.0
-    mount_height_m: 0.3
-    # principal_x_px:
-    # principal_y_px:
-    rate_hz: 60.0
-    width_px: 752
+    # focal_x_px:  # Override of the horizontal focal length, pixels; None derives it.
+    # focal_y_px:  # Override of the vertical focal length; None means equal to fx (square).
+    height_px: 480  # Image height, pixels (camera.height_px).
+    hfov_deg: 122.0  # Horizontal field of view, degrees, in (0, 180) (camera.hfov_deg); not used when focal_x_px is given.
+    mount_height_m: 0.3  # Height of the optical centre above the floor.
+    # principal_x_px:  # Override of the principal point's column; None means the image centre, (width_px - 1) / 2.
+    # principal_y_px:  # Override of the principal point's row; None means (height_px - 1) / 2.
+    rate_hz: 60.0  # Frame rate.
+    width_px: 752  # Image width, pixels (CLI key camera.width_px).
   robot:
-    effective_track_m: 0.563385
-    length_m: 0.51
-    max_accel_mps2: 20.0
-    max_speed_mps: 2.0
-    max_wheel_speed_mps: 2.0
-    max_yaw_accel_radps2: 25.0
-    max_yaw_rate_radps: 4.0
-    model: skid-steer
-    speed_mps: 0.5
-    width_m: 0.43
-    x_icr_m: 0.0
+    effective_track_m: 0.563385  # SKID_STEER: 2c of eq. B.6, maps (v, omega) to the wheel speeds v_L = v - c omega, v_R = v + c omega.
+    length_m: 0.51  # Footprint length along body x (Jackal-class: 0.51 m).
+    max_accel_mps2: 20.0  # Limit on |d speed / dt|; inf disables it.
+    max_speed_mps: 2.0  # Limit on |forward speed|.
+    max_wheel_speed_mps: 2.0  # SKID_STEER: limit on |v_L| and |v_R|.
+    max_yaw_accel_radps2: 25.0  # Limit on |d yaw rate / dt|; inf disables it.
+    max_yaw_rate_radps: 4.0  # Limit on |yaw rate|.
+    model: skid-steer  # Kinematic model; a string "unicycle" or "skid-steer" is accepted and converted.
+    speed_mps: 0.5  # Cruising forward speed the controller commands (thesis ch. 3: 0.5 m/s), in [0, max_speed_mps].
+    width_m: 0.43  # Footprint width along body y (Jackal-class: 0.43 m).
+    x_icr_m: 0.0  # SKID_STEER: body-x coordinate of the instantaneous centre of rotation relative to the pose origin (the centre of mass in appendix B); the body skids laterally at v_y = -x_icr_m * omega (eq. B.7). With equal lateral friction per unit load the ICR sits under the centre of mass at low speed, hence the default 0; positive values put it ahead, so the rear swings out in a turn. Must lie within the footprint.
   sim:
-    mip_filter: linear-u
-    physics_hz: 100.0
-    skip_unused_frames: true
-    time_limit_s: 0.0
+    mip_filter: linear-u  # The renderer's texture filter (MipFilter): the default linear-u blends two mip levels along the surface; nearest fetches one (a little softer, never aliasing) and renders about a third faster, for long sweeps where that matters more than texture fidelity.
+    physics_hz: 100.0  # Maximum physics step rate.
+    skip_unused_frames: true  # Render and track only the frames the controller can use (needs_frame): in Sense-Perceive-Act mode the act phase's frames but its last are physics only. The controller then sees exactly the flow it would otherwise pool, except that the tracker starts afresh at each sense phase instead of carrying its tracks through the act phase. With a video every frame is still rendered, but only these are tracked, so the run is the same with or without camera.mp4. Ignored in continuous mode.
+    time_limit_s: 0.0  # Episode time limit; 0 = the world's own.

@@ -3,6 +3,7 @@
 # Optional keys unset by default (set them to a value to use one) are listed per node.
 #   optical_flow: perception.lk_epsilon_px, perception.lk_max_iterations, perception.lk_max_level, perception.lk_window_px
 #   combined: perception.lk_epsilon_px, perception.lk_max_iterations, perception.lk_max_level, perception.lk_window_px
+#   sim: camera.focal_x_px, camera.focal_y_px, camera.principal_x_px, camera.principal_y_px
 /**/optical_flow:
   ros__parameters:
     perception:
@@ -179,3 +180,38 @@
       publish_taus: false
       publish_debug_image: false
       cmd_vel_stamped: false
+/**/sim:
+  ros__parameters:
+    world: corridor
+    seed: 0
+    lockstep: false
+    lockstep_timeout_s: 0.5
+    real_time_factor: 1.0
+    cmd_timeout_s: 0.5
+    on_done: stop
+    publish_clock: true
+    frame_id: front_camera
+    cmd_vel_stamped: false
+    camera:
+      height_px: 480
+      hfov_deg: 122.0
+      mount_height_m: 0.3
+      rate_hz: 60.0
+      width_px: 752
+    robot:
+      effective_track_m: 0.563385
+      length_m: 0.51
+      max_accel_mps2: 20.0
+      max_speed_mps: 2.0
+      max_wheel_speed_mps: 2.0
+      max_yaw_accel_radps2: 25.0
+      max_yaw_rate_radps: 4.0
+      model: skid-steer
+      speed_mps: 0.5
+      width_m: 0.43
+      x_icr_m: 0.0
+    sim:
+      mip_filter: linear-u
+      physics_hz: 100.0
+      skip_unused_frames: true
+      time_limit_s: 0.0

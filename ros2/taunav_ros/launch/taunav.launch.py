@@ -4,12 +4,15 @@ Needs a full ROS 2 install (``launch`` and ``launch_ros``; not part of the pip w
 
     ros2 launch taunav_ros taunav.launch.py                          # three nodes
     ros2 launch taunav_ros taunav.launch.py combined:=true           # one low-latency node
+    ros2 launch taunav_ros taunav.launch.py sim:=true lockstep:=true # taunav's simulator
     ros2 launch taunav_ros taunav.launch.py image:=/camera/image_raw \
         cmd_vel:=/cmd_vel params:=/path/to/my.yaml use_sim_time:=true
 
 Arguments: ``image``, ``camera_info``, ``cmd_vel`` (topic remaps), ``params`` (a ROS 2
 parameter file; default this package's ``config/taunav.yaml`` with every default),
-``combined`` (true = one process, image in, command out), ``use_sim_time``.
+``combined`` (true = one process, image in, command out), ``sim`` (also start taunav's
+simulator as the robot, with ``world``, ``seed`` and ``lockstep``; the same arguments as the
+ROS 1 launch file), ``use_sim_time`` (default: ``sim``).
 """
 
 from pathlib import Path
@@ -32,7 +35,10 @@ def generate_launch_description() -> LaunchDescription:
     cmd_vel = LaunchConfiguration("cmd_vel")
     params = LaunchConfiguration("params")
     combined = LaunchConfiguration("combined")
+    sim = LaunchConfiguration("sim")
     sim_time = {"use_sim_time": LaunchConfiguration("use_sim_time")}
+    # The simulator's options (taunav.ros.options.SimOptions); it publishes /clock itself.
+    sim_options = {name: LaunchConfiguration(name) for name in ("world", "seed", "lockstep")}
     # Remaps of the nodes' default topics (taunav.ros.core.TOPICS).
     camera = [("/front/image_raw", image), ("/front/camera_info", camera_info)]
     command = [("/jackal_velocity_controller/cmd_vel", cmd_vel)]
@@ -42,7 +48,11 @@ def generate_launch_description() -> LaunchDescription:
         DeclareLaunchArgument("cmd_vel", default_value="/jackal_velocity_controller/cmd_vel"),
         DeclareLaunchArgument("params", default_value=defaults),
         DeclareLaunchArgument("combined", default_value="false"),
-        DeclareLaunchArgument("use_sim_time", default_value="false"),
+        DeclareLaunchArgument("sim", default_value="false"),
+        DeclareLaunchArgument("world", default_value="corridor"),
+        DeclareLaunchArgument("seed", default_value="0"),
+        DeclareLaunchArgument("lockstep", default_value="false"),
+        DeclareLaunchArgument("use_sim_time", default_value=sim),
         Node(package=PACKAGE, executable="flow", name="optical_flow",
              parameters=[params, sim_time], remappings=camera,
              condition=UnlessCondition(combined)),
@@ -55,4 +65,7 @@ def generate_launch_description() -> LaunchDescription:
         Node(package=PACKAGE, executable="combined", name="combined",
              parameters=[params, sim_time], remappings=[*camera, *command],
              condition=IfCondition(combined)),
+        Node(package=PACKAGE, executable="sim", name="sim",
+             parameters=[params, sim_options], remappings=[*camera, *command],
+             condition=IfCondition(sim)),
     ])  # fmt: skip

@@ -25,12 +25,11 @@ from dataclasses import dataclass
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any, Final, Protocol
 
-from taunav.config import apply_overrides, config_keys
+from taunav.config import RunConfig, apply_overrides, config_keys
 from taunav.errors import ConfigError, did_you_mean
-from taunav.experiments.episode import RunConfig
 
 if TYPE_CHECKING:
-    from collections.abc import Mapping
+    from collections.abc import Iterable, Mapping
 
 __all__ = [
     "NODE_NAMES",
@@ -39,6 +38,8 @@ __all__ = [
     "ParamSpec",
     "ParamType",
     "apply_parameters",
+    "config_specs",
+    "option_table",
     "parameter_values",
 ]
 
@@ -244,6 +245,49 @@ def _build_parameters() -> Mapping[str, tuple[ParamSpec, ...]]:
 
 #: node name -> its parameters (ParamSpec), in a stable order.
 NODE_PARAMETERS: Final = _build_parameters()
+
+
+def config_specs(keys: Iterable[str]) -> tuple[ParamSpec, ...]:
+    """The parameters of run-configuration keys; a section name stands for all its keys.
+
+    Args:
+        keys: Dotted keys or sections of :class:`RunConfig` (``camera``, ``sim.time_limit_s``).
+
+    Returns:
+        One ParamSpec per leaf key, in the order given (a section's keys in field order).
+
+    Raises:
+        ConfigError: For a key that is not in the run configuration, or a leaf that cannot be
+            a ROS parameter.
+    """
+    root = _Root()
+    return tuple(_spec(root, name) for key in keys for name in _expand(root, key))
+
+
+def option_table(options: type) -> tuple[ParamSpec, ...]:
+    """The parameters of a flat options dataclass: one per field, named by the field.
+
+    Defaults, types and choices come from the fields, descriptions from the class's Attributes
+    docstring; this is how both adapters declare their own options from one definition.
+
+    Args:
+        options: A frozen dataclass whose fields all have defaults.
+
+    Returns:
+        One ParamSpec per field, in field order.
+
+    Raises:
+        ConfigError: For a field that cannot be a ROS parameter.
+    """
+    default = options()
+    docs = _attribute_docs(options)
+    specs = []
+    for field in dataclasses.fields(default):
+        value, hint, _ = _leaf(default, field.name)
+        kind, choices = _param_type(field.name, hint)
+        description = docs.get(field.name, field.name)
+        specs.append(ParamSpec(field.name, _ros_value(value, kind), description, kind, choices))
+    return tuple(specs)
 
 
 class _Configurable(Protocol):

@@ -14,9 +14,10 @@ core's, shared with the ROS 2 adapter.
   (geometry_msgs/Twist); a timer stops the robot when perception is lost.
 - ``combined`` (``taunav_combined``): /front/image_raw and camera_info -> cmd_vel in one
   process; /optical_flow, /tau_values and /taunav/debug_image (annotated bgr8) while subscribed.
-- ``sim`` (``taunav_sim``): taunav's simulator as a robot: cmd_vel -> /front/image_raw,
-  /front/camera_info, /clock, /taunav/sim/pose (geometry_msgs/Pose2D) and /taunav/sim/episode
-  (std_msgs/String, JSON, latched).
+- ``sim`` (``taunav_sim``): taunav's simulator as a robot: cmd_vel -> front/image_raw,
+  front/camera_info, /clock, odom (nav_msgs/Odometry) and taunav/sim/episode (std_msgs/String,
+  JSON, latched). It lives in :mod:`taunav.ros.ros1.sim_node`, imported only when ``main``
+  starts it: this module (the robot side) imports nothing of the simulator.
 
 Topics are remapped the rospy way (``/front/image_raw:=/camera/image``). Parameters are private
 and named after the configuration keys with ``/`` for ``.`` (``~spa/alpha_s``, set on the command
@@ -31,15 +32,14 @@ commands zero speed while no valid perception arrives (its timer calls ``on_tick
 
 Run a node with ``taunav-ros1-flow`` (and ``-tau``, ``-controller``, ``-combined``, ``-sim``) or
 ``python -m taunav.ros.ros1.nodes flow [ROS arguments]``. rospy is imported when a node starts,
-so ``import taunav`` never needs it.
+so ``import taunav`` never needs it. The adapter options (``~image_transport``, ``~tick_hz``)
+and the simulator's are declared once for both adapters, in :mod:`taunav.ros.options`.
 """
 
 from __future__ import annotations
 
 import enum
 import importlib
-import json
-import math
 import re
 import sys
 import threading
@@ -51,9 +51,7 @@ from typing import TYPE_CHECKING, Any, Final
 import numpy as np
 import yaml
 
-from taunav.config import apply_overrides, config_keys, config_to_dict
 from taunav.errors import ConfigError, InputError, TaunavError, did_you_mean
-from taunav.experiments.episode import RunConfig
 from taunav.ros.core import (
     NODE_PARAMETERS,
     TOPICS,
@@ -67,28 +65,33 @@ from taunav.ros.core import (
     TauValuesData,
     TwistData,
     apply_parameters,
-    array_to_image,
     join_stamp,
     parameter_values,
     split_stamp,
 )
+from taunav.ros.options import (
+    ADAPTER_OPTIONS,
+    NODE_OPTIONS,
+    SIM_OPTIONS,
+    AdapterOptions,
+    ImageTransport,
+    Middleware,
+    apply_options,
+    refusal,
+    sim_config_specs,
+)
 from taunav.ros.ros1.msgs import load_messages
-from taunav.sim.env import make
-from taunav.types import Command
 
 if TYPE_CHECKING:
     from collections.abc import Callable, Collection, Mapping, Sequence
 
 __all__ = [
     "NODE_NAMES",
-    "SIM_TOPICS",
     "CombinedNode",
     "ControllerNode",
     "FlowNode",
     "ImageTransport",
     "Node",
-    "SimNode",
-    "SimOnDone",
     "TauNode",
     "combined_main",
     "compressed_from_ros",
@@ -100,7 +103,6 @@ __all__ = [
     "main",
     "param_name",
     "param_value",
-    "sim_main",
     "tau_main",
     "taus_from_ros",
 ]
@@ -114,20 +116,6 @@ class Node(enum.Enum):
     CONTROLLER = "controller"
     COMBINED = "combined"
     SIM = "sim"
-
-
-class ImageTransport(enum.Enum):
-    """How an image-reading node subscribes (parameter ``~image_transport``)."""
-
-    RAW = "raw"  # sensor_msgs/Image on the image topic
-    COMPRESSED = "compressed"  # sensor_msgs/CompressedImage on <image topic>/compressed
-
-
-class SimOnDone(enum.Enum):
-    """What the sim node does when an episode ends (parameter ``~on_done``)."""
-
-    STOP = "stop"  # keep the robot where it is, publish nothing more
-    RESET = "reset"  # start the next episode with seed + 1
 
 
 #: rospy node name of each node; its private parameters live under ``/<name>/``.
@@ -151,42 +139,12 @@ _CORE_NAMES: Final = MappingProxyType(
     }
 )
 
-#: Topics the sim node adds to :data:`taunav.ros.core.TOPICS` (relative, as those are used).
-SIM_TOPICS: Final = MappingProxyType(
-    {
-        "clock": "/clock",
-        "pose": "taunav/sim/pose",
-        "episode": "taunav/sim/episode",
-    }
-)
 
-# Options of the adapters themselves (not of a core), per node: name -> (default, description).
-_TRANSPORT_PARAMETER: Final = MappingProxyType(
-    {
-        "image_transport": ("raw", "raw: sensor_msgs/Image; compressed: <image>/compressed"),
-    }
-)
-_TICK_PARAMETER: Final = MappingProxyType(
-    {
-        "tick_hz": (10.0, "rate of the lost-perception check (stop when no valid taus), Hz"),
-    }
-)
-_SIM_PARAMETERS: Final = MappingProxyType(
-    {
-        "world": ("corridor", "bundled world id or path to a world .yaml file"),
-        "seed": (0, "episode seed (start noise); the next episode after a reset uses seed + 1"),
-        "lockstep": (
-            False,
-            "wait for a cmd_vel after each frame (as fast as the nodes, not real time)",
-        ),
-        "lockstep_timeout_s": (0.5, "longest wall-clock wait for a cmd_vel in lockstep mode, s"),
-        "real_time_factor": (1.0, "simulated seconds per wall-clock second when not in lockstep"),
-        "cmd_timeout_s": (0.5, "simulated seconds without cmd_vel after which the robot stops"),
-        "on_done": ("stop", "when an episode ends: stop, or reset (next episode, seed + 1)"),
-        "frame_id": ("front_camera", "header frame of the images and camera info"),
-    }
-)
-_SIM_CONFIG_SECTIONS: Final = ("camera", "robot", "sim")
+def _options_table(node: Node) -> dict[str, tuple[Any, str]]:
+    """The adapter options of a node (taunav.ros.options): name -> (default, description)."""
+    names = NODE_OPTIONS[Middleware.ROS1][_CORE_NAMES[node]]
+    return {n: (ADAPTER_OPTIONS[n].default, ADAPTER_OPTIONS[n].description) for n in names}
+
 
 _WARN_PERIOD_S: Final = 5.0
 _IMAGE_BUFFER_BYTES: Final = 1 << 24  # rospy's 64 KiB default splits a 752x480 frame: latency
@@ -231,9 +189,6 @@ class _Api:
     compressed_image: Any
     camera_info: Any
     twist: Any
-    pose2d: Any
-    string: Any
-    clock: Any
     optical_flow: Any
     tau_values: Any
 
@@ -245,8 +200,6 @@ def _load_api() -> _Api:
         numpy_msg = importlib.import_module("rospy.numpy_msg").numpy_msg
         sensor = importlib.import_module("sensor_msgs.msg")
         geometry = importlib.import_module("geometry_msgs.msg")
-        std = importlib.import_module("std_msgs.msg")
-        graph = importlib.import_module("rosgraph_msgs.msg")
     except ImportError as exc:
         msg = (
             f"ROS 1 is not available in this Python ({exc}); run scripts/setup_ros1.sh and use "
@@ -265,9 +218,6 @@ def _load_api() -> _Api:
         compressed_image=sensor.CompressedImage,
         camera_info=sensor.CameraInfo,
         twist=geometry.Twist,
-        pose2d=geometry.Pose2D,
-        string=std.String,
-        clock=graph.Clock,
         optical_flow=flow_class,
         tau_values=messages.tau_values,
     )
@@ -433,9 +383,15 @@ class _Parameters:
                 self._rospy.set_param(param_name(key), wire)
 
 
-def _core_parameters(rospy: Any, node: Node, options: Mapping[str, tuple[Any, str]]) -> _Parameters:
+def _core_parameters(rospy: Any, node: Node) -> tuple[_Parameters, AdapterOptions]:
+    """The node's private parameters, and its adapter options validated.
+
+    Raises:
+        ConfigError: For an unknown parameter or an option value refused (naming it).
+    """
     keys = {spec.name for spec in NODE_PARAMETERS[_CORE_NAMES[node]]}
-    return _Parameters(rospy, options=options, keys=keys)
+    params = _Parameters(rospy, options=_options_table(node), keys=keys)
+    return params, apply_options(AdapterOptions(), params.options, spell=param_name)
 
 
 def _configured_core(params: _Parameters, core: Any) -> Any:
@@ -447,54 +403,11 @@ def _configured_core(params: _Parameters, core: Any) -> Any:
     try:
         configured = apply_parameters(core, params.config)
     except ConfigError as exc:
-        refusal = _refusal(lambda v: apply_parameters(core, v), params.config, exc)
-        raise ConfigError(refusal) from None
+        text = refusal(lambda v: apply_parameters(core, v), params.config, exc, spell=param_name)
+        raise ConfigError(text) from None
     params.publish(params.options)
     params.publish(parameter_values(configured))
     return configured
-
-
-def _refusal(
-    apply: Callable[[Mapping[str, Any]], object], values: Mapping[str, Any], error: ConfigError
-) -> str:
-    """Which of ``values`` made ``apply`` fail, and why (the node stops anyway)."""
-    for key, value in values.items():
-        try:
-            apply({key: value})
-        except ConfigError as single:
-            return f"parameter {param_name(key)} = {value!r} refused: {single}"
-    given = ", ".join(f"{param_name(k)} = {v!r}" for k, v in values.items())
-    return f"parameters refused together ({given}): {error}"
-
-
-def _option(kind: type[enum.Enum], key: str, value: object) -> Any:
-    for member in kind:
-        if str(value).strip().lower() == member.value:
-            return member
-    valid = ", ".join(m.value for m in kind)
-    msg = f"{param_name(key)}: expected one of {valid}, got {value!r}"
-    raise ConfigError(msg)
-
-
-def _number_option(key: str, value: object, *, low: float, low_open: bool = True) -> float:
-    number = math.nan
-    if not isinstance(value, bool):
-        try:
-            number = float(value)  # type: ignore[arg-type]  # any XML-RPC number
-        except (TypeError, ValueError):
-            number = math.nan
-    if not math.isfinite(number) or number < low or (low_open and number == low):
-        bound = f"> {low:g}" if low_open else f">= {low:g}"
-        msg = f"{param_name(key)}: expected a finite number {bound}, got {value!r}"
-        raise ConfigError(msg)
-    return number
-
-
-def _bool_option(key: str, value: object) -> bool:
-    if isinstance(value, bool):
-        return value
-    msg = f"{param_name(key)}: expected true or false, got {value!r}"
-    raise ConfigError(msg)
 
 
 class _ImageInput:
@@ -585,8 +498,8 @@ class FlowNode:
         rospy = api.rospy
         self._api = api
         self._warn = _Warner(rospy)
-        params = _core_parameters(rospy, Node.FLOW, _TRANSPORT_PARAMETER)
-        transport = _option(ImageTransport, "image_transport", params.options["image_transport"])
+        params, options = _core_parameters(rospy, Node.FLOW)
+        transport = options.image_transport
         self._core = _configured_core(params, OpticalFlowCore(log=self._warn))
         self._lock = threading.Lock()
         self._publisher = rospy.Publisher(_topic("flow"), api.optical_flow, queue_size=_DATA_QUEUE)
@@ -606,7 +519,7 @@ class TauNode:
         rospy = api.rospy
         self._api = api
         self._warn = _Warner(rospy)
-        params = _core_parameters(rospy, Node.TAU, {})
+        params, _ = _core_parameters(rospy, Node.TAU)
         self._core = _configured_core(params, TauCore(log=self._warn))
         self._lock = threading.Lock()
         self._publisher = rospy.Publisher(_topic("taus"), api.tau_values, queue_size=_DATA_QUEUE)
@@ -638,8 +551,8 @@ class ControllerNode:
         rospy = api.rospy
         self._api = api
         self._warn = _Warner(rospy)
-        params = _core_parameters(rospy, Node.CONTROLLER, _TICK_PARAMETER)
-        tick_hz = _number_option("tick_hz", params.options["tick_hz"], low=0.0)
+        params, options = _core_parameters(rospy, Node.CONTROLLER)
+        tick_hz = options.tick_hz
         self._core = _configured_core(params, ControllerCore(log=self._warn))
         self._lock = threading.Lock()
         self._modes = _ModeLog(rospy)
@@ -678,9 +591,8 @@ class CombinedNode:
         rospy = api.rospy
         self._api = api
         self._warn = _Warner(rospy)
-        params = _core_parameters(rospy, Node.COMBINED, {**_TRANSPORT_PARAMETER, **_TICK_PARAMETER})
-        transport = _option(ImageTransport, "image_transport", params.options["image_transport"])
-        tick_hz = _number_option("tick_hz", params.options["tick_hz"], low=0.0)
+        params, options = _core_parameters(rospy, Node.COMBINED)
+        transport, tick_hz = options.image_transport, options.tick_hz
         self._core = _configured_core(params, CombinedCore(log=self._warn))
         self._lock = threading.Lock()
         self._modes = _ModeLog(rospy)
@@ -717,201 +629,6 @@ class CombinedNode:
             twist = self._core.on_tick(self._api.rospy.get_time())
         if twist is not None and not self._api.rospy.is_shutdown():
             self._cmd.publish(_twist_to_ros(self._api, twist))
-
-
-# -- the simulator node --------------------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class _SimOptions:
-    world: str
-    seed: int
-    lockstep: bool
-    lockstep_timeout_s: float
-    real_time_factor: float
-    cmd_timeout_s: float
-    on_done: SimOnDone
-    frame_id: str
-
-
-def _sim_options(values: Mapping[str, Any]) -> _SimOptions:
-    seed = values["seed"]
-    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-        msg = f"{param_name('seed')}: expected a non-negative integer, got {seed!r}"
-        raise ConfigError(msg)
-    return _SimOptions(
-        world=str(values["world"]),
-        seed=seed,
-        lockstep=_bool_option("lockstep", values["lockstep"]),
-        lockstep_timeout_s=_number_option(
-            "lockstep_timeout_s", values["lockstep_timeout_s"], low=0.0
-        ),
-        real_time_factor=_number_option("real_time_factor", values["real_time_factor"], low=0.0),
-        cmd_timeout_s=_number_option("cmd_timeout_s", values["cmd_timeout_s"], low=0.0),
-        on_done=_option(SimOnDone, "on_done", values["on_done"]),
-        frame_id=str(values["frame_id"]),
-    )
-
-
-class SimNode:
-    """taunav's simulator as a robot: publishes camera frames and /clock, obeys cmd_vel.
-
-    Each step publishes /clock, camera_info and the frame, all at the simulated stamp
-    (``taunav.sim``: frame k at k / camera.rate_hz, continuing across resets), then holds the
-    latest cmd_vel for one frame period. Nodes should run with ``/use_sim_time`` true so that
-    their clocks (the controller's lost-perception timer) follow these stamps. In lockstep mode
-    the sim waits, after each frame, for the command it causes (at most ``~lockstep_timeout_s``),
-    so a closed loop runs as fast as the nodes allow and does not depend on their speed;
-    otherwise it paces itself to ``~real_time_factor``. When an episode ends it publishes a
-    JSON summary on taunav/sim/episode (latched) and stops or resets (``~on_done``).
-
-    Parameters: the options above plus ``~camera/*``, ``~robot/*`` and ``~sim/*`` (the keys of
-    ``taunav run --set``, e.g. ``_camera/width_px:=188``).
-    """
-
-    def __init__(self, api: _Api) -> None:
-        rospy = api.rospy
-        self._api = api
-        self._warn = _Warner(rospy)
-        default = RunConfig()
-        keys = {k for k in config_keys(default) if k.split(".")[0] in _SIM_CONFIG_SECTIONS}
-        params = _Parameters(rospy, options=_SIM_PARAMETERS, keys=keys)
-        self._options = _sim_options(params.options)
-        try:
-            config = apply_overrides(default, params.config)
-        except ConfigError as exc:
-            refusal = _refusal(lambda v: apply_overrides(default, v), params.config, exc)
-            raise ConfigError(refusal) from None
-        flat = _flatten({s: config_to_dict(getattr(config, s)) for s in _SIM_CONFIG_SECTIONS})
-        params.publish(params.options)
-        params.publish({k: v for k, v in flat.items() if k in keys})
-        self._camera = config.camera
-        self._env = make(
-            self._options.world, camera=config.camera, robot=config.robot,
-            physics_hz=config.sim.physics_hz, time_limit_s=config.sim.time_limit_s or None,
-        )  # fmt: skip
-        self._command = Command.stop()
-        self._command_stamp_s = -math.inf
-        self._commands = 0
-        self._condition = threading.Condition()
-        self._now_s = 0.0
-        self._clock = rospy.Publisher(SIM_TOPICS["clock"], api.clock, queue_size=_DATA_QUEUE)
-        self._image = rospy.Publisher(_topic("image"), api.image, queue_size=_DATA_QUEUE)
-        self._info = rospy.Publisher(_topic("camera_info"), api.camera_info, queue_size=_DATA_QUEUE)
-        self._pose = rospy.Publisher(SIM_TOPICS["pose"], api.pose2d, queue_size=_DATA_QUEUE)
-        self._episode = rospy.Publisher(SIM_TOPICS["episode"], api.string, queue_size=1, latch=True)
-        self._subscriber = rospy.Subscriber(
-            _topic("cmd_vel"), api.twist, self._on_cmd_vel, queue_size=_DATA_QUEUE
-        )
-
-    def _on_cmd_vel(self, msg: Any) -> None:
-        try:
-            command = Command(float(msg.linear.x), float(msg.angular.z))
-        except (TaunavError, AttributeError, TypeError, ValueError) as exc:
-            self._warn(f"cmd_vel ignored: {exc}")
-            return
-        with self._condition:
-            self._command = command
-            self._command_stamp_s = self._now_s
-            self._commands += 1
-            self._condition.notify_all()
-
-    def _camera_info(self, stamp_s: float) -> Any:
-        camera = self._camera
-        msg = self._api.camera_info()
-        _set_header(self._api, msg.header, stamp_s=stamp_s, frame_id=self._options.frame_id)
-        msg.width, msg.height = camera.width_px, camera.height_px
-        msg.distortion_model = "plumb_bob"
-        msg.D = [0.0] * 5
-        fx, fy, cx, cy = camera.fx_px, camera.fy_px, camera.cx_px, camera.cy_px
-        msg.K = [fx, 0.0, cx, 0.0, fy, cy, 0.0, 0.0, 1.0]
-        msg.R = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
-        msg.P = [fx, 0.0, cx, 0.0, 0.0, fy, cy, 0.0, 0.0, 0.0, 1.0, 0.0]
-        return msg
-
-    def _publish_frame(self, frame: Any, stamp_s: float, info: Mapping[str, Any]) -> None:
-        api = self._api
-        clock = api.clock()
-        secs, nsecs = split_stamp(stamp_s)
-        clock.clock = api.rospy.Time(secs, nsecs)
-        with self._condition:
-            self._now_s = stamp_s
-        self._clock.publish(clock)
-        self._info.publish(self._camera_info(stamp_s))
-        image = array_to_image(frame, stamp_s=stamp_s, frame_id=self._options.frame_id)
-        self._image.publish(_image_to_ros(api, image))
-        pose = api.pose2d()
-        pose.x, pose.y, pose.theta = info["x_m"], info["y_m"], info["theta_rad"]
-        self._pose.publish(pose)
-
-    def _next_command(self, before: int, stamp_s: float) -> Command:
-        options = self._options
-        with self._condition:
-            if options.lockstep:
-                self._condition.wait_for(
-                    lambda: self._commands > before or self._api.rospy.is_shutdown(),
-                    timeout=options.lockstep_timeout_s,
-                )
-            if stamp_s - self._command_stamp_s > options.cmd_timeout_s:
-                return Command.stop()  # as a Jackal's base does when cmd_vel goes quiet
-            return self._command
-
-    def _wait_for_peers(self) -> None:
-        """Wait for someone to see the frames (and, in lockstep, for a cmd_vel publisher)."""
-        rospy = self._api.rospy
-        wanted = [(self._image, f"a subscriber to {self._image.resolved_name}")]
-        if self._options.lockstep:
-            wanted.append((self._subscriber, f"a publisher on {self._subscriber.resolved_name}"))
-        for endpoint, what in wanted:
-            if endpoint.get_num_connections() == 0:
-                rospy.loginfo(f"sim: waiting for {what}")
-            while not rospy.is_shutdown() and endpoint.get_num_connections() == 0:
-                time.sleep(0.05)
-
-    def _summary(self, info: Mapping[str, Any], *, seed: int, frames: int) -> str:
-        truncated = not (info["collided"] or info["goal_reached"])
-        return json.dumps({
-            "world": self._env.world.name, "seed": seed, "collided": bool(info["collided"]),
-            "goal_reached": bool(info["goal_reached"]), "truncated": truncated,
-            "time_s": float(info["stamp_s"]), "frames": frames,
-            "x_m": float(info["x_m"]), "y_m": float(info["y_m"]),
-            "theta_rad": float(info["theta_rad"]),
-            "min_clearance_m": float(info["episode_min_clearance_m"]),
-        })  # fmt: skip
-
-    def run(self) -> None:
-        """Drive episodes until shutdown (or until the first ends, with ``on_done: stop``)."""
-        rospy = self._api.rospy
-        options = self._options
-        self._wait_for_peers()
-        seed, offset_s = options.seed, 0.0
-        while not rospy.is_shutdown():
-            frame, info = self._env.reset(seed=seed)
-            rospy.loginfo(f"sim: episode in {self._env.world.name!r}, seed {seed}")
-            wall_start = time.monotonic()
-            frames = 0
-            while not rospy.is_shutdown():
-                stamp_s = offset_s + float(info["stamp_s"])
-                if not options.lockstep:
-                    delay = wall_start + (stamp_s - offset_s) / options.real_time_factor
-                    time.sleep(max(0.0, delay - time.monotonic()))
-                with self._condition:
-                    before = self._commands
-                self._publish_frame(frame, stamp_s, info)
-                frames += 1
-                if self._env.done:
-                    break
-                frame, _, _, info = self._env.step(self._next_command(before, stamp_s))
-            if rospy.is_shutdown():
-                return
-            summary = self._summary(info, seed=seed, frames=frames)
-            rospy.loginfo(f"sim: episode ended: {summary}")
-            self._episode.publish(self._api.string(data=summary))
-            if options.on_done is SimOnDone.STOP:
-                return
-            # Simulated time keeps running forwards across episodes; a jump of one second
-            # tells the flow and controller cores that the stream restarted.
-            seed, offset_s = seed + 1, offset_s + float(info["stamp_s"]) + 1.0
 
 
 def _flatten(tree: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
@@ -963,26 +680,21 @@ def defaults_yaml() -> str:
     """The text of ``ros1/taunav_ros1/config/defaults.yaml``: every node's private parameters.
 
     One top-level section per node (its rospy name), as ``rosparam load`` expects; inside, the
-    node's options and its core's :data:`taunav.ros.core.NODE_PARAMETERS`, nested by key.
+    node's options (:mod:`taunav.ros.options`) and its core's
+    :data:`taunav.ros.core.NODE_PARAMETERS`, nested by key; for the simulator node, its
+    options and the run-configuration keys it reads.
     """
     lines = [_DEFAULTS_HEADER.rstrip("\n")]
-    options: dict[Node, dict[str, tuple[Any, str]]] = {
-        Node.FLOW: dict(_TRANSPORT_PARAMETER),
-        Node.TAU: {},
-        Node.CONTROLLER: dict(_TICK_PARAMETER),
-        Node.COMBINED: {**_TRANSPORT_PARAMETER, **_TICK_PARAMETER},
-    }
-    for node, own in options.items():
+    for node in _CORE_NAMES:
         lines.append(f"{NODE_NAMES[node]}:")
-        entries = [(k, v, d) for k, (v, d) in own.items()]
+        entries = [(k, v, d) for k, (v, d) in _options_table(node).items()]
         specs = NODE_PARAMETERS[_CORE_NAMES[node]]
         entries += [(spec.name, spec.default, spec.description) for spec in specs]
         _emit(lines, sorted(entries, key=lambda e: (e[0].count(".") > 0, e[0])))
     lines.append(f"{NODE_NAMES[Node.SIM]}:")
-    sim = [(k, v, d) for k, (v, d) in _SIM_PARAMETERS.items()]
-    default = RunConfig()
-    flat = _flatten({s: config_to_dict(getattr(default, s)) for s in _SIM_CONFIG_SECTIONS})
-    sim += [(key, value, "") for key, value in sorted(flat.items())]
+    sim = [(spec.name, spec.default, spec.description) for spec in SIM_OPTIONS.values()]
+    config = sorted(sim_config_specs(), key=lambda spec: spec.name)
+    sim += [(spec.name, spec.default, spec.description) for spec in config]
     _emit(lines, sim)
     return "\n".join(lines) + "\n"
 
@@ -995,9 +707,15 @@ _NODE_CLASSES: Final = MappingProxyType(
         Node.TAU: TauNode,
         Node.CONTROLLER: ControllerNode,
         Node.COMBINED: CombinedNode,
-        Node.SIM: SimNode,
     }
 )
+
+
+def _node_class(node: Node) -> Any:
+    """The class of a node; the simulator's module is imported only to run it."""
+    if node is Node.SIM:
+        return importlib.import_module("taunav.ros.ros1.sim_node").SimNode
+    return _NODE_CLASSES[node]
 
 
 def _fail(text: str) -> int:
@@ -1035,8 +753,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     rospy.init_node(NODE_NAMES[node], argv=[f"taunav-ros1-{node.value}", *ros_args],
                     anonymous=False)  # fmt: skip
     try:
-        instance = _NODE_CLASSES[node](api)
-        if isinstance(instance, SimNode):
+        instance = _node_class(node)(api)
+        if node is Node.SIM:
             instance.run()
             if not rospy.is_shutdown():
                 rospy.loginfo("sim: done; the node stays up until shutdown (Ctrl-C)")
@@ -1066,11 +784,6 @@ def controller_main() -> int:
 def combined_main() -> int:
     """Console entry point ``taunav-ros1-combined``."""
     return main(["combined", *sys.argv[1:]])
-
-
-def sim_main() -> int:
-    """Console entry point ``taunav-ros1-sim``."""
-    return main(["sim", *sys.argv[1:]])
 
 
 if __name__ == "__main__":

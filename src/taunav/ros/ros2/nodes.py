@@ -11,12 +11,9 @@ Nodes (default names; thesis 4.2 and DESIGN.md section 6 for the topics):
   zero speed when TauValues stop arriving.
 - :class:`CombinedNode` ``combined``: image in, Twist out in one process (lowest latency);
   optionally also OpticalFlow, TauValues and annotated frames on ``/taunav/debug_image``.
-- :class:`SimNode` ``sim``: taunav's simulator as a robot: camera frames (with simulation
-  stamps) on ``/front/image_raw`` and their CameraInfo on ``/front/camera_info``, ``/clock``,
-  nav_msgs/Odometry on ``/odom``; it drives with the
-  Twists it receives. In lock-step mode (default) it renders the next frame as soon as the
-  answer to the previous one arrives, or after ``answer_timeout_s`` without one, so a run does
-  not depend on how fast the machine is.
+
+The simulator as a robot is :mod:`taunav.ros.ros2.sim_node`: this module (the robot side)
+imports nothing of the simulator.
 
 Topics are absolute and remappable (``--ros-args -r /front/image_raw:=/camera/image_raw``).
 Every tunable is a declared parameter named by its dotted configuration key (``spa.alpha_s``;
@@ -36,16 +33,11 @@ entry points, e.g. ``taunav-ros2-combined --ros-args -p spa.alpha_s:=0.3``) load
 
 from __future__ import annotations
 
-import math
 import sys
 import threading
-import time
-from dataclasses import dataclass, fields
 from typing import TYPE_CHECKING, Any, Final
 
-from taunav.config import apply_overrides, config_to_dict
 from taunav.errors import ConfigError, TaunavError
-from taunav.experiments.episode import run_config
 from taunav.ros.core import (
     TOPICS,
     CombinedCore,
@@ -54,20 +46,15 @@ from taunav.ros.core import (
     TauCore,
     TwistData,
     apply_parameters,
-    array_to_image,
 )
-from taunav.ros.params import NODE_PARAMETERS, ParamSpec, ParamType
+from taunav.ros.params import NODE_PARAMETERS
 from taunav.ros.ros2.messages import (
-    camera_info_msg,
-    clock_msg,
     compressed_from_msg,
     flow_to_msg,
     image_from_msg,
     image_to_msg,
-    odometry_msg,
     taus_from_msg,
     taus_to_msg,
-    twist_from_msg,
     twist_stamped_to_msg,
     twist_to_msg,
 )
@@ -78,39 +65,27 @@ from taunav.ros.ros2.parameters import (
     Ros2Options,
     apply_options,
     changed_values,
-    current_value,
     declare,
     option_specs,
     ros_value,
 )
 from taunav.ros.ros2.runtime import MiddlewareUnavailableError, load_ros2
-from taunav.sim.env import make
-from taunav.types import Command
 
 if TYPE_CHECKING:
     from collections.abc import Callable, Mapping, Sequence
 
     from taunav.ros.ros2.runtime import Ros2
-    from taunav.sim.env import NavEnv
 
 __all__ = [
-    "ODOM_TOPIC",
     "CombinedNode",
     "ControllerNode",
     "FlowNode",
-    "SimNode",
-    "SimNodeConfig",
-    "SimStatus",
     "TauNode",
     "combined_main",
     "controller_main",
     "flow_main",
-    "sim_main",
     "tau_main",
 ]
-
-#: Topic of the simulator's ground-truth odometry.
-ODOM_TOPIC: Final = "/odom"
 
 _RELIABLE_DEPTH: Final = 10
 
@@ -119,12 +94,25 @@ def _now_s(node: Any) -> float:
     return float(node.get_clock().now().nanoseconds) * 1e-9
 
 
-def _overrides(ros: Ros2, values: Mapping[str, Any] | None) -> list[Any]:
+def _create_node(
+    ros: Ros2,
+    name: str,
+    *,
+    namespace: str,
+    context: Any,
+    cli_args: Sequence[str] | None,
+    parameter_overrides: Mapping[str, Any] | None,
+) -> Any:
+    """An rclpy node with initial parameter values (tuples as lists, as rclpy takes them)."""
     parameter = ros.parameter.Parameter
-    return [
-        parameter(name, value=list(value) if isinstance(value, tuple) else value)
-        for name, value in (values or {}).items()
+    overrides = [
+        parameter(key, value=list(value) if isinstance(value, tuple) else value)
+        for key, value in (parameter_overrides or {}).items()
     ]
+    return ros.rclpy.create_node(
+        name, namespace=namespace, context=context,
+        cli_args=None if cli_args is None else list(cli_args), parameter_overrides=overrides,
+    )  # fmt: skip
 
 
 class _Shell:
@@ -158,13 +146,10 @@ class _Shell:
     ) -> None:
         self._ros = ros
         self._lock = threading.RLock()
-        self.node: Any = ros.rclpy.create_node(
-            name or core_name,
-            namespace=namespace,
-            context=context,
-            cli_args=None if cli_args is None else list(cli_args),
-            parameter_overrides=_overrides(ros, parameter_overrides),
-        )
+        self.node: Any = _create_node(
+            ros, name or core_name, namespace=namespace, context=context, cli_args=cli_args,
+            parameter_overrides=parameter_overrides,
+        )  # fmt: skip
         self._logger = self.node.get_logger()
         self._group = self.node.default_callback_group
         self._core = make_core(self._warn)
@@ -482,284 +467,6 @@ class CombinedNode(_TickShell):
             self._core.on_camera_info(height=msg.height, width=msg.width, k=msg.k, d=msg.d)
 
 
-# -- the simulator as a ROS 2 robot ----------------------------------------------------------
-
-
-@dataclass(frozen=True)
-class SimNodeConfig:
-    """Options of the simulator node (parameters ``sim_node.<name>``; read at start).
-
-    Attributes:
-        world: Bundled world id or path to a world file.
-        seed: Episode seed (start pose noise), >= 0.
-        lockstep: True = render the next frame when the answer to the last one arrived (or
-            after ``answer_timeout_s``); False = in real time, one frame per camera period.
-        answer_timeout_s: Lock-step: longest wait for a Twist after a frame, seconds, > 0.
-            The first frames of a three-node pipeline get no answer (no flow yet).
-        publish_clock: Publish each frame's stamp on /clock (for ``use_sim_time`` nodes).
-        frame_id: Header frame of the images.
-        cmd_vel_stamped: Take geometry_msgs/TwistStamped on cmd_vel instead of Twist (to match
-            nodes run with ``ros.cmd_vel_stamped``).
-    """
-
-    world: str = "corridor"
-    seed: int = 0
-    lockstep: bool = True
-    answer_timeout_s: float = 0.5
-    publish_clock: bool = True
-    frame_id: str = "front_camera"
-    cmd_vel_stamped: bool = False
-
-    def __post_init__(self) -> None:
-        if not self.world:
-            msg = "sim_node.world: expected a bundled world id or a world file"
-            raise ConfigError(msg)
-        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
-            msg = f"sim_node.seed: expected an integer >= 0, got {self.seed!r}"
-            raise ConfigError(msg)
-        if not (math.isfinite(self.answer_timeout_s) and self.answer_timeout_s > 0.0):
-            msg = f"sim_node.answer_timeout_s: expected seconds > 0, got {self.answer_timeout_s}"
-            raise ConfigError(msg)
-
-
-#: Run-configuration keys the simulator node takes (read at start).
-SIM_RUN_KEYS: Final = (
-    "camera.width_px", "camera.height_px", "camera.hfov_deg", "camera.rate_hz",
-    "robot.model", "sim.physics_hz", "sim.time_limit_s",
-)  # fmt: skip
-
-_SIM_TYPES: Final = {bool: ParamType.BOOL, int: ParamType.INTEGER, float: ParamType.DOUBLE,
-                     str: ParamType.STRING}  # fmt: skip
-
-
-def _sim_specs() -> tuple[ParamSpec, ...]:
-    run = config_to_dict(run_config())
-    specs = []
-    for key in SIM_RUN_KEYS:
-        section, leaf = key.split(".")
-        value = run[section][leaf]
-        specs.append(ParamSpec(key, value, f"Simulator: {key} (see taunav run --set).",
-                               _SIM_TYPES[type(value)]))  # fmt: skip
-    defaults = config_to_dict(SimNodeConfig())
-    for spec in fields(SimNodeConfig):
-        value = defaults[spec.name]
-        specs.append(ParamSpec(f"sim_node.{spec.name}", value, f"Simulator node: {spec.name}.",
-                               _SIM_TYPES[type(value)]))  # fmt: skip
-    return tuple(specs)
-
-
-@dataclass(frozen=True)
-class SimStatus:
-    """Where the simulated episode is.
-
-    Attributes:
-        frames: Frames published (the reset frame included).
-        stamp_s: Simulation time of the last frame.
-        x_m: Robot x, floor plan, metres.
-        y_m: Robot y.
-        theta_rad: Heading, counter-clockwise from +x.
-        travelled_m: Straight-line distance from the start pose.
-        min_clearance_m: Smallest footprint clearance so far.
-        collided: The robot touched a surface.
-        goal_reached: The robot's centre entered the goal disc.
-        done: The episode ended (collision, goal or time limit); nothing more is published.
-        timeouts: Lock-step frames rendered without an answer.
-        commands: Twists received.
-    """
-
-    frames: int
-    stamp_s: float
-    x_m: float
-    y_m: float
-    theta_rad: float
-    travelled_m: float
-    min_clearance_m: float
-    collided: bool
-    goal_reached: bool
-    done: bool
-    timeouts: int
-    commands: int
-
-
-class SimNode:
-    """taunav's simulator as a ROS 2 robot (module docstring).
-
-    Frames are mono8 sensor_msgs/Image stamped with simulation time (frame k at k / rate), each
-    with the camera's CameraInfo (the simulated pinhole: no distortion); /clock carries the same
-    time before each frame, /odom the ground-truth pose. Publishing starts once something
-    subscribes to the images.
-
-    Args:
-        ros: rclpy and the messages.
-        name: Node name.
-        namespace: Node namespace.
-        context: rclpy context; None = the default.
-        cli_args: Node-specific ROS arguments.
-        parameter_overrides: Initial parameter values by name (``camera.width_px``,
-            ``sim_node.world``, ...).
-
-    Raises:
-        ConfigError: If a parameter value is invalid.
-        WorldError: If the world cannot be loaded or its start collides.
-    """
-
-    def __init__(
-        self,
-        ros: Ros2,
-        *,
-        name: str = "sim",
-        namespace: str = "",
-        context: Any = None,
-        cli_args: Sequence[str] | None = None,
-        parameter_overrides: Mapping[str, Any] | None = None,
-    ) -> None:
-        self._ros = ros
-        self._lock = threading.RLock()
-        self.node: Any = ros.rclpy.create_node(
-            name, namespace=namespace, context=context,
-            cli_args=None if cli_args is None else list(cli_args),
-            parameter_overrides=_overrides(ros, parameter_overrides),
-        )  # fmt: skip
-        self._logger = self.node.get_logger()
-        specs = _sim_specs()
-        try:
-            declare(ros, self.node, specs, read_only=True)
-            values = {s.name: current_value(ros, self.node, s.name) for s in specs}
-            run = run_config({k: v for k, v in values.items() if k in SIM_RUN_KEYS})
-            config = apply_overrides(SimNodeConfig(), {
-                k.removeprefix("sim_node."): v for k, v in values.items()
-                if k.startswith("sim_node.")
-            })  # fmt: skip
-            env = make(
-                config.world, camera=run.camera, robot=run.robot, physics_hz=run.sim.physics_hz,
-                time_limit_s=run.sim.time_limit_s or None,
-            )  # fmt: skip
-            self._obs, self._info = env.reset(seed=config.seed)
-        except (TaunavError, ros.rclpy.exceptions.InvalidParameterTypeException) as exc:
-            self.node.destroy_node()
-            if isinstance(exc, TaunavError):
-                raise
-            raise ConfigError(f"node {name}: {exc}") from exc
-        self._env: NavEnv = env
-        self._config = config
-        self._start = self._info["pose"]
-        self._command = Command.stop()
-        self._started = False
-        self._waiting_since: float | None = None
-        self._timeouts = 0
-        self._commands = 0
-        self._frames = 0
-        self._reported = False
-        group = self.node.default_callback_group
-        self._images = self.node.create_publisher(ros.Image, TOPICS["image"], 5)
-        self._camera_info = self.node.create_publisher(ros.CameraInfo, TOPICS["camera_info"], 5)
-        self._clock = self.node.create_publisher(ros.Clock, "/clock", _RELIABLE_DEPTH)
-        self._odom = self.node.create_publisher(ros.Odometry, ODOM_TOPIC, _RELIABLE_DEPTH)
-        self.node.create_subscription(
-            ros.TwistStamped if config.cmd_vel_stamped else ros.Twist, TOPICS["cmd_vel"],
-            self._guarded(self._on_twist), _RELIABLE_DEPTH, callback_group=group,
-        )  # fmt: skip
-        period = 1.0 / run.camera.rate_hz if not config.lockstep else 0.01
-        self.node.create_timer(period, self._guarded(lambda _: self._on_timer()),
-                               callback_group=group)  # fmt: skip
-
-    @property
-    def env(self) -> NavEnv:
-        """The simulated environment (read only from the executor's thread, or when idle)."""
-        return self._env
-
-    def status(self) -> SimStatus:
-        """The episode so far."""
-        with self._lock:
-            info, start = self._info, self._start
-            return SimStatus(
-                frames=self._frames,
-                stamp_s=float(info["stamp_s"]),
-                x_m=float(info["x_m"]),
-                y_m=float(info["y_m"]),
-                theta_rad=float(info["theta_rad"]),
-                travelled_m=math.hypot(info["x_m"] - start.x_m, info["y_m"] - start.y_m),
-                min_clearance_m=float(info["episode_min_clearance_m"]),
-                collided=bool(info["collided"]),
-                goal_reached=bool(info["goal_reached"]),
-                done=self._env.done,
-                timeouts=self._timeouts,
-                commands=self._commands,
-            )
-
-    def destroy(self) -> None:
-        """Destroy the rclpy node."""
-        self.node.destroy_node()
-
-    def _guarded(self, callback: Callable[[Any], None]) -> Callable[[Any], None]:
-        def run(msg: Any = None) -> None:
-            try:
-                with self._lock:
-                    callback(msg)
-            except TaunavError as exc:
-                self._logger.warning(f"sim: {exc}")
-            except Exception as exc:  # noqa: BLE001  # a callback must never stop the executor
-                self._logger.error(f"sim: unexpected {type(exc).__name__}: {exc}")
-
-        return run
-
-    def _on_twist(self, msg: Any) -> None:
-        twist = twist_from_msg(msg.twist if self._config.cmd_vel_stamped else msg)
-        self._command = Command(twist.linear_x, twist.angular_z)
-        self._commands += 1
-        if self._config.lockstep and self._waiting_since is not None:
-            self._advance()
-
-    def _on_timer(self) -> None:
-        if not self._started:
-            if self._images.get_subscription_count() > 0:
-                self._started = True
-                self._publish_frame()
-            return
-        if not self._config.lockstep:
-            self._advance()
-        elif (
-            self._waiting_since is not None
-            and time.monotonic() - self._waiting_since >= self._config.answer_timeout_s
-        ):
-            self._timeouts += 1
-            self._advance()
-
-    def _advance(self) -> None:
-        if self._env.done:
-            self._waiting_since = None
-            if not self._reported:
-                self._reported = True
-                status = self.status()
-                self._logger.info(
-                    f"episode over at {status.stamp_s:.2f} s: collided={status.collided} "
-                    f"goal_reached={status.goal_reached}, {status.travelled_m:.2f} m from start"
-                )
-            return
-        self._obs, _, _, self._info = self._env.step(self._command)
-        self._publish_frame()
-
-    def _publish_frame(self) -> None:
-        info = self._info
-        stamp_s = float(info["stamp_s"])
-        if self._config.publish_clock:
-            self._clock.publish(clock_msg(self._ros, stamp_s))
-        frame = array_to_image(self._obs, stamp_s=stamp_s, frame_id=self._config.frame_id)
-        camera = self._env.camera
-        self._camera_info.publish(camera_info_msg(
-            self._ros, stamp_s=stamp_s, frame_id=self._config.frame_id, width=camera.width_px,
-            height=camera.height_px, fx=camera.fx_px, fy=camera.fy_px, cx=camera.cx_px,
-            cy=camera.cy_px,
-        ))  # fmt: skip
-        self._images.publish(image_to_msg(self._ros, frame))
-        self._odom.publish(odometry_msg(
-            self._ros, pose=info["pose"], stamp_s=stamp_s, speed_mps=info["speed_mps"],
-            yaw_rate_radps=info["yaw_rate_radps"],
-        ))  # fmt: skip
-        self._frames += 1
-        self._waiting_since = time.monotonic() if self._config.lockstep else None
-
-
 # -- console entry points ------------------------------------------------------------------
 
 
@@ -824,8 +531,3 @@ def controller_main(argv: Sequence[str] | None = None) -> int:
 def combined_main(argv: Sequence[str] | None = None) -> int:
     """``taunav-ros2-combined [--ros-args ...]``: run the combined image-to-command node."""
     return _main("taunav-ros2-combined", CombinedNode, argv)
-
-
-def sim_main(argv: Sequence[str] | None = None) -> int:
-    """``taunav-ros2-sim [--ros-args -p sim_node.world:=corridor ...]``: run the simulator."""
-    return _main("taunav-ros2-sim", SimNode, argv)

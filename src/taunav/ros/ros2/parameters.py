@@ -2,10 +2,13 @@
 
 Each node declares the parameters of its core (:data:`taunav.ros.params.NODE_PARAMETERS`,
 dotted configuration keys such as ``spa.alpha_s``) and the adapter's own options
-(:class:`Ros2Options`, keys ``ros.*``), with their defaults, descriptions and types. A change at
-run time (``ros2 param set``, a parameter service call) goes through one callback that builds
-the new configuration (:func:`taunav.ros.params.apply_parameters`, :func:`apply_overrides`): an
-invalid value is rejected with the ConfigError text as the reason and the old value stays.
+(:class:`~taunav.ros.options.AdapterOptions`, keys ``ros.*``; the table the ROS 1 adapter reads
+too), with their defaults, descriptions and types. The simulator node declares
+:class:`~taunav.ros.options.SimOptions` by their own names and its run-configuration keys.
+A change at run time (``ros2 param set``, a parameter service call) goes through one callback
+that builds the new configuration (:func:`taunav.ros.params.apply_parameters`,
+:func:`apply_options`): an invalid value is rejected with the ConfigError text as the reason and
+the old value stays.
 
 Parameter files (``--ros-args --params-file``) may nest the dotted keys (``spa: {alpha_s:
 0.3}``); :func:`default_parameters_yaml` writes one with every default.
@@ -13,25 +16,34 @@ Parameter files (``--ros-args --params-file``) may nest the dotted keys (``spa: 
 
 from __future__ import annotations
 
-import math
 import sys
-from dataclasses import dataclass, fields
-from enum import Enum
+from dataclasses import replace
 from typing import TYPE_CHECKING, Any, Final
 
 import yaml
 
-from taunav.config import apply_overrides, config_to_dict
-from taunav.errors import ConfigError
-from taunav.ros.params import NODE_NAMES, NODE_PARAMETERS, ParamSpec, ParamType
+from taunav.ros.options import (
+    ADAPTER_OPTIONS,
+    NODE_OPTIONS,
+    SIM_OPTIONS,
+    START_ONLY,
+    AdapterOptions,
+    ImageTransport,
+    Middleware,
+    sim_config_specs,
+)
+from taunav.ros.options import apply_options as shared_apply_options
+from taunav.ros.params import NODE_NAMES, NODE_PARAMETERS
 
 if TYPE_CHECKING:
     from collections.abc import Iterable, Mapping, Sequence
 
+    from taunav.ros.params import ParamSpec
     from taunav.ros.ros2.runtime import Ros2
 
 __all__ = [
     "OPTION_KEYS",
+    "SIM_NODE_NAME",
     "START_ONLY",
     "ImageTransport",
     "Ros2Options",
@@ -45,101 +57,33 @@ __all__ = [
 ]
 
 
-class ImageTransport(Enum):
-    """How the image nodes receive frames."""
+#: Default name of the simulator node (:mod:`taunav.ros.ros2.sim_node`).
+SIM_NODE_NAME: Final = "sim"
 
-    RAW = "raw"  # sensor_msgs/Image on the image topic
-    COMPRESSED = "compressed"  # sensor_msgs/CompressedImage on <image topic>/compressed
+#: The adapter's own options; one definition with the ROS 1 adapter's (taunav.ros.options).
+Ros2Options = AdapterOptions
 
-
-@dataclass(frozen=True)
-class Ros2Options:
-    """Options of the ROS 2 adapter itself (parameters ``ros.<name>``).
-
-    Attributes:
-        tick_hz: Rate of the safety timer of the controller and combined nodes (it stops the
-            robot when perception stops arriving), Hz, in [1, 1000].
-        use_camera_info: Take the principal point from sensor_msgs/CameraInfo when published.
-        image_transport: raw (sensor_msgs/Image) or compressed (CompressedImage on
-            <image topic>/compressed). Read at start.
-        publish_flow: Combined node: also publish OpticalFlow.
-        publish_taus: Combined node: also publish the per-frame TauValues.
-        publish_debug_image: Combined node: publish annotated frames (bgr8) on the debug topic.
-        cmd_vel_stamped: Publish geometry_msgs/TwistStamped instead of Twist (stamped with the
-            node's clock, frame base_link), as Clearpath's ROS 2 Jazzy robots take on cmd_vel.
-            Read at start.
-    """
-
-    tick_hz: float = 10.0
-    use_camera_info: bool = True
-    image_transport: ImageTransport = ImageTransport.RAW
-    publish_flow: bool = False
-    publish_taus: bool = False
-    publish_debug_image: bool = False
-    cmd_vel_stamped: bool = False
-
-    def __post_init__(self) -> None:
-        if not (math.isfinite(self.tick_hz) and 1.0 <= self.tick_hz <= 1000.0):
-            msg = f"ros.tick_hz: expected a rate in [1, 1000] Hz, got {self.tick_hz}"
-            raise ConfigError(msg)
-        for name in ("use_camera_info", "publish_flow", "publish_taus", "publish_debug_image",
-                     "cmd_vel_stamped"):  # fmt: skip
-            if not isinstance(getattr(self, name), bool):
-                msg = f"ros.{name}: expected true or false, got {getattr(self, name)!r}"
-                raise ConfigError(msg)
-        transport: object = self.image_transport  # typed callers cannot get this wrong
-        if not isinstance(transport, ImageTransport):
-            msg = f"ros.image_transport: expected raw or compressed, got {self.image_transport!r}"
-            raise ConfigError(msg)
+#: Which adapter options each node declares (as ``ros.<name>``).
+OPTION_KEYS: Final = NODE_OPTIONS[Middleware.ROS2]
 
 
-#: Which adapter options each node declares.
-OPTION_KEYS: Final = {
-    "optical_flow": ("image_transport",),
-    "tau_computation": ("use_camera_info",),
-    "controller": ("tick_hz", "cmd_vel_stamped"),
-    "combined": tuple(f.name for f in fields(Ros2Options)),
-}
-
-_OPTION_TYPES: Final = {bool: ParamType.BOOL, float: ParamType.DOUBLE}
-_OPTION_DOCS: Final = {
-    "tick_hz": "Rate of the safety timer that stops the robot without perception, Hz, [1, 1000].",
-    "use_camera_info": "Take the principal point from sensor_msgs/CameraInfo when published.",
-    "image_transport": "raw (sensor_msgs/Image) or compressed (<image topic>/compressed); "
-    "read at start.",
-    "publish_flow": "Also publish OpticalFlow on the flow topic.",
-    "publish_taus": "Also publish the per-frame TauValues on the taus topic.",
-    "publish_debug_image": "Publish annotated frames (bgr8) on the debug image topic.",
-    "cmd_vel_stamped": "Publish geometry_msgs/TwistStamped (Clearpath ROS 2 Jazzy) instead of "
-    "Twist; read at start.",
-}
-
-#: Options read only when the node starts.
-START_ONLY: Final = ("image_transport", "cmd_vel_stamped")
+def _spell(name: str) -> str:
+    return f"ros.{name}"
 
 
 def option_specs(node: str) -> tuple[ParamSpec, ...]:
     """The ``ros.*`` parameters of one node (a name of :data:`taunav.ros.params.NODE_NAMES`)."""
-    defaults = config_to_dict(Ros2Options())
-    specs = []
-    for name in OPTION_KEYS[node]:
-        default = defaults[name]
-        choices: tuple[str, ...] = ()
-        if name == "image_transport":
-            kind, choices = ParamType.STRING, tuple(t.value for t in ImageTransport)
-        else:
-            kind = _OPTION_TYPES[type(default)]
-        specs.append(ParamSpec(f"ros.{name}", default, _OPTION_DOCS[name], kind, choices))
-    return tuple(specs)
+    return tuple(replace(ADAPTER_OPTIONS[name], name=_spell(name)) for name in OPTION_KEYS[node])
 
 
 def apply_options(options: Ros2Options, values: Mapping[str, Any]) -> Ros2Options:
-    """``options`` with ``ros.*`` parameter values applied.
+    """``options`` with ``ros.*`` parameter values applied, all or none.
 
     Raises:
-        ConfigError: For a value the options reject.
+        ConfigError: Naming the parameter, for an unknown one or a value the options reject.
     """
-    return apply_overrides(options, {k.removeprefix("ros."): v for k, v in values.items()})
+    bare = {k.removeprefix("ros."): v for k, v in values.items()}
+    return shared_apply_options(options, bare, spell=_spell)
 
 
 def ros_value(value: Any) -> Any:
@@ -194,8 +138,9 @@ def changed_values(ros: Ros2, node: Any, specs: Sequence[ParamSpec]) -> dict[str
 def default_parameters_yaml() -> str:
     """A ROS 2 parameter file with every node's parameters at their defaults.
 
-    One section per node (the names of :data:`taunav.ros.params.NODE_NAMES`), keys nested at
-    their dots; optional keys that are unset by default are left out (a comment lists them).
+    One section per node (the names of :data:`taunav.ros.params.NODE_NAMES`, then the simulator
+    node ``sim``), keys nested at their dots; optional keys that are unset by default are left
+    out (a comment lists them).
     """
     lines = [
         "# Every parameter of taunav's ROS 2 nodes at its default; a test keeps it in step.",
@@ -203,10 +148,14 @@ def default_parameters_yaml() -> str:
         "# Optional keys unset by default (set them to a value to use one) are listed per node.",
     ]
     document: dict[str, Any] = {}
-    for node in NODE_NAMES:
+    nodes: dict[str, tuple[ParamSpec, ...]] = {
+        node: (*NODE_PARAMETERS[node], *option_specs(node)) for node in NODE_NAMES
+    }
+    nodes[SIM_NODE_NAME] = (*SIM_OPTIONS.values(), *sim_config_specs())
+    for node, specs in nodes.items():
         tree: dict[str, Any] = {}
         unset = []
-        for spec in (*NODE_PARAMETERS[node], *option_specs(node)):
+        for spec in specs:
             if spec.default is None:
                 unset.append(spec.name)
                 continue
