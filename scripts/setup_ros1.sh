@@ -15,7 +15,7 @@ VENV="${VENV_ROS1:-$ROOT/.venv-ros1}"
 SYSTEM_PY=/usr/bin/python3
 PACKAGES=(
     python3-rospy python3-rosmaster python3-rostopic python3-genpy
-    python3-sensor-msgs python3-geometry-msgs python3-std-msgs ros-core
+    python3-sensor-msgs python3-geometry-msgs python3-std-msgs python3-nav-msgs ros-core
 )
 
 say() { printf 'setup_ros1: %s\n' "$*"; }
@@ -26,7 +26,7 @@ PY_VERSION="$("$SYSTEM_PY" -c 'import sys; print("%d.%d" % sys.version_info[:2])
 [ "$PY_VERSION" = "3.11" ] || fail "$SYSTEM_PY is Python $PY_VERSION; taunav's ROS 1 venv needs 3.11"
 
 ROS_MODULES="rospy, genpy, rosmaster, rostopic, roslaunch, std_msgs.msg, sensor_msgs.msg, \
-geometry_msgs.msg, rosgraph_msgs.msg"
+geometry_msgs.msg, nav_msgs.msg, rosgraph_msgs.msg"
 ros_ready() {
     command -v rosmaster >/dev/null 2>&1 && command -v roslaunch >/dev/null 2>&1 &&
         "$SYSTEM_PY" -c "import $ROS_MODULES" >/dev/null 2>&1

@@ -445,7 +445,7 @@ def test_bad_images_are_logged_and_dropped_and_the_node_keeps_running(
     assert all(pipeline[n].alive() for n in ("flow_node", "tau_node", "controller_node"))
     log = pipeline["flow_node"].log()
     assert "'yuv422' is not supported" in log
-    assert "disagree" in log
+    assert "data: expected step x height" in log  # step and data size disagree
     assert "out of order or repeated" in log
 
 

@@ -45,6 +45,8 @@ EXPECTED_MD5 = {
     "TauValues": _md5([
         f"{HEADER_MD5} header", "uint32 height", "uint32 width", "float32 tau_fl",
         "float32 tau_fr", "float32 tau_l", "float32 tau_r", "float32 tau_c",
+        # taunav's additions: the per-feature samples the Controller pools
+        "float32 dt", "string[] regions", "uint32[] counts", "float32[] samples",
     ]),
 }  # fmt: skip
 

@@ -54,6 +54,7 @@ from taunav.ros.ros2.nodes import (
 from taunav.ros.ros2.runtime import find_msgs_prefix
 from taunav.ros.ros2.sim_node import ODOM_TOPIC, SimNode
 from taunav.ros.sim_core import SIM_TOPICS
+from taunav.types import RoiTaus
 from tests.ros.ros2_support import HEIGHT, LOW_RES, WIDTH, Probe, Spinner, image_msgs, wait_until
 from tests.ros.same_commands import (
     after_first_flow,
@@ -62,6 +63,7 @@ from tests.ros.same_commands import (
     record_bag,
     replay_commands,
 )
+from tests.ros.wire_support import tau_values
 
 if TYPE_CHECKING:
     from collections.abc import Iterator
@@ -310,11 +312,9 @@ def test_run_time_parameter_change_takes_effect_and_a_bad_one_is_refused(graph: 
     # not as one with the default 0.4 (the perceive step, where the turn starts, comes at
     # 0.3 s instead of 0.4 s). Left walls nearer than right: turn right in the act phase.
     # The taus are exact in float32, as they cross the wire.
-    stream = [
-        TauValuesData(stamp_s=50.0 + 0.05 * k, frame_id="", height=120, width=188,
-                      tau_fl=1.0, tau_fr=3.0, tau_l=1.25, tau_r=2.5, tau_c=6.0)
-        for k in range(20)
-    ]  # fmt: skip
+    taus = RoiTaus(far_left=1.0, left=1.25, centre=6.0, right=2.5, far_right=3.0)
+    stream = [tau_values(taus, stamp_s=50.0 + 0.05 * k, dt_s=0.05, height=120, width=188)
+              for k in range(20)]  # fmt: skip
     for k, data in enumerate(stream):
         publisher.publish(taus_to_msg(ros, data))
         wait_until(lambda n=k: _moving(cmds) >= n + 1, timeout_s=5.0, what=f"answer {k}")
@@ -337,8 +337,8 @@ def test_stamped_commands_for_jazzy_robots_and_start_only_options(graph: Graph) 
     cmds = probe.listen(TOPICS["cmd_vel"], ros.TwistStamped)
     publisher = probe.publisher(TOPICS["taus"], ros.TauValues)
     probe.wait_connected()
-    data = TauValuesData(stamp_s=5.0, frame_id="", height=120, width=188, tau_fl=2.0,
-                         tau_fr=2.0, tau_l=2.0, tau_r=2.0, tau_c=8.0)  # fmt: skip
+    data = tau_values(RoiTaus(far_left=2.0, left=2.0, centre=8.0, right=2.0, far_right=2.0),
+                      stamp_s=5.0, height=120, width=188)  # fmt: skip
     before_s = time.time()
     publisher.publish(taus_to_msg(ros, data))
     wait_until(lambda: any(c.twist.linear.x > 0 for c in cmds.snapshot()), timeout_s=5.0,
