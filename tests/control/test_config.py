@@ -13,6 +13,7 @@ from taunav.config.control import (
     LawsConfig,
     ObstacleConfig,
     ObstacleOffset,
+    RecoveryConfig,
     SafetyConfig,
     SceneConfig,
     SingleWallSetpoint,
@@ -57,6 +58,24 @@ def test_defaults_follow_the_thesis_and_reference() -> None:
         (lambda: ObstacleConfig(max_attempts=0), r"ObstacleConfig\.max_attempts"),
         (lambda: ObstacleConfig(default_side="up"), r"ObstacleConfig\.default_side"),
         (lambda: ControllerConfig(spa=LawsConfig()), r"ControllerConfig\.spa: expected SpaConfig"),
+        (
+            lambda: RecoveryConfig(creep_speed_mps=0.0),
+            r"RecoveryConfig\.creep_speed_mps: .*\(0, 0\.5\]",
+        ),
+        (lambda: RecoveryConfig(creep_speed_mps=0.6), r"RecoveryConfig\.creep_speed_mps"),
+        (lambda: RecoveryConfig(back_off_m=1.5), r"RecoveryConfig\.back_off_m: .*\[0, 1\]"),
+        (lambda: RecoveryConfig(turn_rad=4.0), r"RecoveryConfig\.turn_rad"),
+        (
+            lambda: RecoveryConfig(max_attempts=0),
+            r"RecoveryConfig\.max_attempts: expected an integer",
+        ),
+        (lambda: RecoveryConfig(confirm_count=0), r"RecoveryConfig\.confirm_count"),
+        (lambda: RecoveryConfig(progress_m=0.0), r"RecoveryConfig\.progress_m"),
+        (lambda: RecoveryConfig(enabled=1), r"RecoveryConfig\.enabled: expected true or false"),
+        (
+            lambda: ControllerConfig(recovery=SafetyConfig()),
+            r"ControllerConfig\.recovery: expected RecoveryConfig",
+        ),
     ],
 )
 def test_bad_values_name_field_and_range(make, match: str) -> None:
@@ -70,6 +89,19 @@ def test_enum_values_and_ints_are_accepted() -> None:
     assert isinstance(laws.kf, float)
     assert ObstacleConfig(offset="single_wall").offset is ObstacleOffset.SINGLE_WALL  # type: ignore[arg-type]
     assert ObstacleConfig(default_side="right").default_side is Side.RIGHT  # type: ignore[arg-type]
+
+
+def test_recovery_defaults_and_keys() -> None:
+    recovery = ControllerConfig().recovery
+    assert recovery.enabled
+    assert 0.1 <= recovery.creep_speed_mps <= 0.15
+    assert (recovery.back_off_m, recovery.max_attempts, recovery.confirm_count) == (0.3, 3, 2)
+    # Never creep or keep driving inside the obstacle manoeuvre's own emergency distance.
+    assert recovery.stop_centre_tau_s >= ObstacleConfig().emergency_centre_tau_s
+    keys = set(config_keys(ControllerConfig()))
+    assert {"recovery.creep_speed_mps", "recovery.wait_s", "recovery.confirm_count"} <= keys
+    config = apply_overrides(ControllerConfig(), {"recovery.creep_speed_mps": 0.1})
+    assert config.recovery.creep_speed_mps == 0.1
 
 
 def test_contract_keys_via_the_generic_layer() -> None:

@@ -1,7 +1,7 @@
 """Configuration of the controller: one tree of frozen, validated dataclasses.
 
-``ControllerConfig(spa, laws, scene, safety, obstacle)``; every leaf is a float, int, bool or
-Enum with its unit in its name, so the generic YAML / ``--set key=value`` layer
+``ControllerConfig(spa, laws, scene, safety, obstacle, recovery)``; every leaf is a float, int,
+bool or Enum with its unit in its name, so the generic YAML / ``--set key=value`` layer
 (:mod:`taunav.config`) can address it as ``spa.alpha_s``, ``laws.kf``, ... Each section checks
 its own fields in ``__post_init__`` and raises :class:`~taunav.errors.ConfigError` naming the
 field, the expected range and the value it got.
@@ -22,6 +22,7 @@ __all__ = [
     "LawsConfig",
     "ObstacleConfig",
     "ObstacleOffset",
+    "RecoveryConfig",
     "SafetyConfig",
     "SceneConfig",
     "SingleWallSetpoint",
@@ -396,6 +397,87 @@ class ObstacleConfig:
 
 
 @dataclass(frozen=True)
+class RecoveryConfig:
+    """Leaving a stop, telling noise from an object ahead, and declaring the way blocked.
+
+    A robot that stands still sees no flow, so a stop must never be final
+    (:mod:`taunav.control.recovery` has the state machine and its worst-case time): after
+    ``wait_s`` the robot creeps forward sensing, backs off and turns in place, at most
+    ``max_attempts`` times, then declares the way blocked. Every distance is dead-reckoned
+    from the commands held.
+
+    The centre region's tau must also pass a plausibility test before it counts as something
+    close ahead (an obstacle scene, its emergency stop, a stop ahead): a real surface
+    approached at a known speed comes nearer by the distance driven, perceive step after
+    perceive step, while taus of features found in sensor noise (a uniform far view) jump at
+    random (:mod:`taunav.control.centre`).
+
+    Attributes:
+        enabled: False = the old behaviour: a stop holds until reset (perception lost) or
+            for good (obstacle stopped), the robot waits for the time limit.
+        wait_s: Standing still after a stop before recovering, seconds, >= 0.
+        creep_speed_mps: Forward speed while creeping and reverse speed while backing off,
+            m/s, in (0, 0.5]. Slow enough that a sense window (``spa.alpha_s``) moves the
+            robot a few centimetres; taus sensed at this speed are scaled to the cruising
+            speed before any threshold applies.
+        creep_m: Longest forward creep per attempt, metres, >= 0 (0 = never creep).
+        back_off_m: Reverse distance per attempt, metres, in [0, 1]: there is no rear camera,
+            so the robot reverses blind, never farther than this.
+        turn_rad: Turn in place per attempt, radians, in (0, pi], towards the side that last
+            looked freer (else the side of the previous turn).
+        turn_rate_radps: Yaw rate of the turn in place, rad/s, > 0.
+        max_attempts: Recoveries (wait, creep, back off, turn) tried before the controller
+            declares the way blocked, integer >= 1. Attempts count until the robot has
+            driven ``progress_m`` in the normal cycle since the last one.
+        progress_m: Forward distance in the normal cycle after a recovery that proves it
+            worked: the attempt count starts again from zero, metres, > 0.
+        stop_centre_tau_s: A confirmed centre tau at or below this (scaled to the cruising
+            speed) in any scene but an obstacle is a surface across the path (a dead end):
+            stop and recover, seconds, >= 0. Also the distance, times the cruising speed,
+            within which the robot never creeps forward. The default 1.6 s is 0.8 m at
+            0.5 m/s, measured from the middle of the sense phase: the front (0.26 m ahead of
+            the camera) stays about 0.2 m clear after one more Sense-Perceive-Act cycle of
+            0.33 m. 0 = no stop ahead.
+        confirm_count: Consecutive consistent centre readings for the centre to count as a
+            surface close ahead, one more when the reading just before them was nearer,
+            integer >= 1 (1 = every reading counts but one that follows a nearer one).
+        track_tolerance_s: Absolute tolerance of the consistency test, seconds of tau at the
+            speed held while sensing (0.15 m at 0.5 m/s, 0.036 m while creeping), >= 0.
+        track_tolerance_fraction: Relative tolerance of the consistency test, a fraction of
+            the predicted distance, >= 0 (far readings are noisier).
+    """
+
+    enabled: bool = True
+    wait_s: float = 0.5
+    creep_speed_mps: float = 0.12
+    creep_m: float = 0.3
+    back_off_m: float = 0.3
+    turn_rad: float = 0.8
+    turn_rate_radps: float = 0.5
+    max_attempts: int = 3
+    progress_m: float = 1.0
+    stop_centre_tau_s: float = 1.6
+    confirm_count: int = 2
+    track_tolerance_s: float = 0.3
+    track_tolerance_fraction: float = 0.25
+
+    def __post_init__(self) -> None:
+        _check_bool(self, "enabled")
+        _check_float(self, "wait_s", lo=0.0, hi=600.0)
+        _check_float(self, "creep_speed_mps", lo=0.0, hi=0.5, lo_open=True)
+        _check_float(self, "creep_m", lo=0.0, hi=10.0)
+        _check_float(self, "back_off_m", lo=0.0, hi=1.0)
+        _check_float(self, "turn_rad", lo=0.0, hi=math.pi, lo_open=True)
+        _check_float(self, "turn_rate_radps", lo=0.0, hi=10.0, lo_open=True)
+        _check_int(self, "max_attempts", lo=1, hi=100)
+        _check_float(self, "progress_m", lo=0.0, hi=100.0, lo_open=True)
+        _check_float(self, "stop_centre_tau_s", lo=0.0, hi=1000.0)
+        _check_int(self, "confirm_count", lo=1, hi=100)
+        _check_float(self, "track_tolerance_s", lo=0.0, hi=100.0)
+        _check_float(self, "track_tolerance_fraction", lo=0.0, hi=10.0)
+
+
+@dataclass(frozen=True)
 class ControllerConfig:
     """Everything the Sense-Perceive-Act controller is tuned by.
 
@@ -405,6 +487,7 @@ class ControllerConfig:
         scene: Scene classification thresholds and hysteresis.
         safety: Stop conditions and clock handling.
         obstacle: Obstacle-ahead manoeuvre.
+        recovery: Leaving a stop, phantom centre readings, declaring the way blocked.
     """
 
     spa: SpaConfig = field(default_factory=SpaConfig)
@@ -412,6 +495,7 @@ class ControllerConfig:
     scene: SceneConfig = field(default_factory=SceneConfig)
     safety: SafetyConfig = field(default_factory=SafetyConfig)
     obstacle: ObstacleConfig = field(default_factory=ObstacleConfig)
+    recovery: RecoveryConfig = field(default_factory=RecoveryConfig)
 
     def __post_init__(self) -> None:
         sections = {
@@ -420,6 +504,7 @@ class ControllerConfig:
             "scene": SceneConfig,
             "safety": SafetyConfig,
             "obstacle": ObstacleConfig,
+            "recovery": RecoveryConfig,
         }
         for name, kind in sections.items():
             value = getattr(self, name)
