@@ -146,10 +146,10 @@ def test_the_live_decoder_does_not_import_bags_video_or_the_simulator() -> None:
         "import sys, taunav.ros.convert, taunav.io; "
         "heavy = [m for m in ('av', 'rosbags', 'taunav.io.bags', 'taunav.io.video', "
         "'taunav.sim') if m in sys.modules]; assert not heavy, heavy; "
-        "assert taunav.io.iter_bag_images.__module__ == 'taunav.io.bags'"
+        "assert taunav.io.iter_bag_images.__module__ == 'taunav.io.bags.reader'"
     )
     subprocess.run([sys.executable, "-c", code], check=True)
-    for source in (Path(taunav.__file__).parent / "io").glob("*.py"):
+    for source in (Path(taunav.__file__).parent / "io").rglob("*.py"):
         tree = ast.parse(source.read_text(encoding="utf-8"))
         imported = [n.module or "" for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)]
         imported += [a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names]
