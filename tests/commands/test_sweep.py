@@ -14,7 +14,7 @@ import pytest
 import yaml
 
 from taunav.commands import sweep
-from taunav.experiments.sweep_results import RESULTS_JSONL, ResultsLog, read_results
+from taunav.experiments.sweep.results import RESULTS_JSONL, ResultsLog, read_results
 
 if TYPE_CHECKING:
     from pathlib import Path

@@ -150,8 +150,8 @@ def _run(args: argparse.Namespace) -> int:
         SweepError,
         run_sweep,
     )
-    from taunav.experiments.sweep_results import format_summary, summarise_groups
-    from taunav.experiments.sweep_spec import load_sweep_spec
+    from taunav.experiments.sweep.parse import load_sweep_spec
+    from taunav.experiments.sweep.results import format_summary, summarise_groups
 
     problem = _run_args_problem(args)
     if problem is not None:
@@ -199,7 +199,7 @@ def _run(args: argparse.Namespace) -> int:
 
 
 def _read_meta(folder: Path) -> dict[str, Any] | None:
-    from taunav.experiments.sweep_results import SWEEP_JSON
+    from taunav.experiments.sweep.results import SWEEP_JSON
 
     path = folder / SWEEP_JSON
     if not path.is_file():
@@ -213,7 +213,7 @@ def _read_meta(folder: Path) -> dict[str, Any] | None:
 
 def _plot(args: argparse.Namespace) -> int:
     from taunav.errors import TaunavError
-    from taunav.experiments.sweep_plot import (
+    from taunav.experiments.sweep.plot import (
         DEFAULT_METRICS,
         GAIN_KEYS,
         GainBoundary,
@@ -221,7 +221,7 @@ def _plot(args: argparse.Namespace) -> int:
         plot_sweep,
         swept_columns,
     )
-    from taunav.experiments.sweep_results import read_results
+    from taunav.experiments.sweep.results import read_results
 
     if args.results is None:
         return _error("plot needs RESULTS: a sweep folder or its results file")

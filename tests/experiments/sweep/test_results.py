@@ -12,7 +12,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from taunav.errors import InputError
-from taunav.experiments.sweep_results import (
+from taunav.experiments.sweep.results import (
     RESULTS_CSV,
     RESULTS_JSONL,
     ResultsLog,

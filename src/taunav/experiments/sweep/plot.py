@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING, Any, Final
 import numpy as np
 
 from taunav.errors import InputError
-from taunav.experiments.sweep_results import mean_interval, wilson_interval
+from taunav.experiments.sweep.results import mean_interval, wilson_interval
 from taunav.io.atomic import atomic_path
 
 if TYPE_CHECKING:
@@ -225,7 +225,7 @@ def gain_boundary_for_row(meta: Mapping[str, Any], row: Mapping[str, Any]) -> Ga
     """
     from taunav.experiments.episode import run_config  # noqa: PLC0415
     from taunav.experiments.families import WorldFamily, family_parameters  # noqa: PLC0415
-    from taunav.experiments.sweep_spec import SAMPLE_COLUMN, WorldEntry  # noqa: PLC0415
+    from taunav.experiments.sweep.spec import SAMPLE_COLUMN, WorldEntry  # noqa: PLC0415
 
     spec = meta.get("spec", {})
     label = str(row.get("world"))
@@ -477,7 +477,7 @@ def plot_sweep(
     """Draw metrics over ``x`` (lines) or ``x`` x ``y`` (heatmaps) and write a PNG atomically.
 
     Args:
-        rows: Flat result rows (:func:`~taunav.experiments.sweep_results.read_results`).
+        rows: Flat result rows (:func:`~taunav.experiments.sweep.results.read_results`).
         out_path: PNG to write.
         x: Swept column on the horizontal axis.
         y: Swept column on the vertical axis (heatmaps), or None (lines).

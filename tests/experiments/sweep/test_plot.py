@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 
 from taunav.errors import InputError
 from taunav.experiments.episode import run_config
-from taunav.experiments.sweep_plot import (
+from taunav.experiments.sweep.plot import (
     GainBoundary,
     aggregate,
     corridor_half_width_m,

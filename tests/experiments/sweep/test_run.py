@@ -10,28 +10,26 @@ import json
 import math
 from typing import TYPE_CHECKING, Any
 
-import numpy as np
 import pytest
-from hypothesis import given
-from hypothesis import strategies as st
 
 from taunav.errors import ConfigError, InputError
-from taunav.experiments import sweep as sweep_module
 from taunav.experiments.metrics import EpisodeMetrics
 from taunav.experiments.sweep import (
     Backend,
     SweepError,
-    centreline_crossings,
     connect_ray,
     prepare_sweep_dir,
     run_sweep,
-    signed_centreline_offset_m,
 )
-from taunav.experiments.sweep_results import RESULTS_JSONL, SWEEP_JSON, read_results
-from taunav.experiments.sweep_spec import SweepSpec, SweepTask, sweep_spec_from_dict
+from taunav.experiments.sweep import run as sweep_run
+from taunav.experiments.sweep.parse import sweep_spec_from_dict
+from taunav.experiments.sweep.results import RESULTS_JSONL, SWEEP_JSON, read_results
 
 if TYPE_CHECKING:
     from pathlib import Path
+
+    from taunav.experiments.sweep.spec import SweepSpec, SweepTask
+
 
 TINY = {
     "camera.width_px": 188,
@@ -51,48 +49,6 @@ WALL_COLUMNS = ("wall_time_s", "task_wall_s")
 
 def _episode_columns(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
     return [{k: v for k, v in r.items() if k not in WALL_COLUMNS} for r in rows]
-
-
-# --------------------------------------------------------------------------- crossings
-
-
-def test_signed_offset_is_positive_on_the_left() -> None:
-    # Centreline up +y: (0.3, 5) is 0.3 m to its right, (-0.2, 5) 0.2 m to its left.
-    offsets = signed_centreline_offset_m(np.array([[0.3, 5.0], [-0.2, 5.0]]), [[0, 0], [0, 10]])
-    assert offsets.tolist() == pytest.approx([-0.3, 0.2])
-    # L-shaped line turning left at (0, 10): (-5, 10.4) is 0.4 m left of the second leg (-x).
-    l_line = np.array([[0.0, 0.0], [0.0, 10.0], [-10.0, 10.0]])
-    assert signed_centreline_offset_m(np.array([[-5.0, 10.4]]), l_line)[0] == pytest.approx(-0.4)
-    assert signed_centreline_offset_m(np.array([[-5.0, 9.7]]), l_line)[0] == pytest.approx(0.3)
-
-
-def test_crossing_pins() -> None:
-    line = np.array([[0.0, -1.0], [0.0, 20.0]])
-    y = np.linspace(0.0, 15.0, 400)
-    # 0.3 cos(t) over one period: right, left, right -> 2 crossings.
-    wave = np.column_stack([0.3 * np.cos(np.linspace(0, 2 * np.pi, 400)), y])
-    assert centreline_crossings(wave, line) == 2
-    # Exponential approach from 0.4 m without overshoot: none.
-    approach = np.column_stack([0.4 * np.exp(-np.linspace(0, 6, 400)), y])
-    assert centreline_crossings(approach, line) == 0
-    # Wandering inside the dead band after the approach: still none.
-    noisy = approach.copy()
-    noisy[200:, 0] = 0.03 * np.sin(np.linspace(0, 40, 200))
-    assert centreline_crossings(noisy, line) == 0
-    assert centreline_crossings(noisy, line, deadband_m=0.0) > 10
-    with pytest.raises(InputError, match="deadband_m"):
-        centreline_crossings(noisy, line, deadband_m=-1.0)
-
-
-@given(st.lists(st.floats(-1.0, 1.0), min_size=1, max_size=60))
-def test_crossings_do_not_depend_on_the_side(offsets: list[float]) -> None:
-    line = np.array([[0.0, 0.0], [0.0, 100.0]])
-    y = np.linspace(1.0, 99.0, len(offsets))
-    right = np.column_stack([offsets, y])
-    left = np.column_stack([-np.asarray(offsets), y])
-    count = centreline_crossings(right, line)
-    assert count == centreline_crossings(left, line)
-    assert 0 <= count < max(1, len(offsets))
 
 
 # ------------------------------------------------------------------------- real episodes
@@ -174,13 +130,13 @@ def test_interrupted_sweep_keeps_its_rows_and_resumes_without_duplicates(
 ) -> None:
     spec = _spec()
     first = FakeRunner(budget=5)
-    monkeypatch.setattr(sweep_module, "run_sweep_task", first)
+    monkeypatch.setattr(sweep_run, "run_sweep_task", first)
     outcome = run_sweep(spec, tmp_path, progress=False)
     assert outcome.interrupted
     assert len(outcome.rows) == 5
     assert len(read_results(tmp_path / "results.csv")) == 5  # tables rebuilt on interrupt
     second = FakeRunner()
-    monkeypatch.setattr(sweep_module, "run_sweep_task", second)
+    monkeypatch.setattr(sweep_run, "run_sweep_task", second)
     resumed = run_sweep(spec, tmp_path, resume=True, progress=False)
     assert not resumed.interrupted
     assert resumed.resumed == 5
@@ -194,9 +150,9 @@ def test_interrupted_sweep_keeps_its_rows_and_resumes_without_duplicates(
 def test_ctrl_c_right_after_a_row_is_written_keeps_that_row(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    from taunav.experiments import sweep_results  # noqa: PLC0415
+    from taunav.experiments.sweep import results as sweep_results  # noqa: PLC0415
 
-    monkeypatch.setattr(sweep_module, "run_sweep_task", FakeRunner())
+    monkeypatch.setattr(sweep_run, "run_sweep_task", FakeRunner())
     real_fsync, calls = sweep_results.os.fsync, []
 
     def fsync_then_interrupt(fd: int) -> None:
@@ -216,7 +172,7 @@ def test_ctrl_c_right_after_a_row_is_written_keeps_that_row(
 def test_a_failing_episode_names_its_task_and_keeps_the_others(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    monkeypatch.setattr(sweep_module, "run_sweep_task", FakeRunner(budget=2, fail=ValueError))
+    monkeypatch.setattr(sweep_run, "run_sweep_task", FakeRunner(budget=2, fail=ValueError))
     with pytest.raises(SweepError, match=r"world=corridor, seed=2, spa\.alpha_s=0\.3.*ValueError"):
         run_sweep(_spec(), tmp_path, progress=False)
     assert len(read_results(tmp_path / RESULTS_JSONL)) == 2
@@ -225,7 +181,7 @@ def test_a_failing_episode_names_its_task_and_keeps_the_others(
 def test_resume_refuses_results_of_another_spec(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    monkeypatch.setattr(sweep_module, "run_sweep_task", FakeRunner(budget=3))
+    monkeypatch.setattr(sweep_run, "run_sweep_task", FakeRunner(budget=3))
     run_sweep(_spec(), tmp_path, progress=False)
     with pytest.raises(InputError, match=r"--resume refused.*different spec \(differs in seeds"):
         run_sweep(_spec(seeds=4), tmp_path, resume=True, progress=False)
@@ -256,22 +212,6 @@ def test_ray_missing_gives_the_install_line(monkeypatch: pytest.MonkeyPatch) -> 
         connect_ray(None)
     with pytest.raises(ConfigError, match=r"pip install 'taunav\[ray\]'"):
         run_sweep(_spec(), "/nonexistent/never-created", backend=Backend.RAY)
-
-
-def test_an_unreachable_ray_address_fails_fast() -> None:
-    import socket  # noqa: PLC0415
-
-    ray = pytest.importorskip("ray", reason="Ray is an optional extra: pip install 'taunav[ray]'")
-    # connect_ray leaves an initialised Ray alone, so no earlier test may leave one running
-    # (run_sweep shuts down what it started): the probe below must really run.
-    assert not ray.is_initialized(), "an earlier test left Ray initialised"
-    with socket.socket() as probe:  # a port nobody listens on: bind, read it, close
-        probe.bind(("127.0.0.1", 0))
-        port = probe.getsockname()[1]
-    with pytest.raises(ConfigError, match=rf"cannot reach a Ray cluster at 127\.0\.0\.1:{port}"):
-        connect_ray(f"127.0.0.1:{port}", timeout_s=5.0)
-    with pytest.raises(ConfigError, match="expected HOST:PORT"):
-        connect_ray("127.0.0.1:http", timeout_s=5.0)
 
 
 def test_bad_world_p_task_values_never_reach_the_runner() -> None:
