@@ -1,0 +1,246 @@
+"""What the node cores share: problem logging, stamp checks, decoding, intrinsics, the watchdog.
+
+The rules (bad input never raises, bursts are logged once, stamps must increase, zero speed
+without valid perception) are in the docstring of :mod:`taunav.ros.nodes`.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import replace
+from enum import Enum
+from typing import TYPE_CHECKING, Any, Protocol, TypeAlias
+
+from taunav.config import RunConfig
+from taunav.errors import ConfigError, InputError
+from taunav.perception.intrinsics import CameraIntrinsics
+from taunav.ros.convert import (
+    CompressedImageData,
+    ImageData,
+    TauValuesData,
+    TwistData,
+    compressed_to_array,
+    image_to_array,
+    taus_to_wire,
+)
+
+if TYPE_CHECKING:
+    from collections.abc import Callable
+
+    import numpy as np
+    import numpy.typing as npt
+
+    from taunav.pipeline import TauStageOutput
+
+    #: What the cores log problems through (an adapter's logger's warn).
+    LogFn: TypeAlias = Callable[[str], None]
+
+__all__: list[str] = []
+
+
+def _default_log(text: str) -> None:
+    logging.getLogger("taunav.ros").warning("%s", text)
+
+
+class _Problems:
+    """Logs the first message of a burst of one kind of problem, and a count when it ends."""
+
+    def __init__(self, log: LogFn) -> None:
+        self._log = log
+        self._active: dict[str, int] = {}
+
+    def report(self, kind: str, text: str) -> None:
+        if kind in self._active:
+            self._active[kind] += 1
+            return
+        self._active[kind] = 0
+        self._log(f"{text} (further {kind} problems are counted until the stream recovers)")
+
+    def recovered(self) -> None:
+        for kind, more in self._active.items():
+            if more:
+                self._log(f"{kind}: {more} more message(s) were ignored before recovery")
+        self._active.clear()
+
+
+class _Stamp(Enum):
+    """Verdict on a message stamp."""
+
+    NEXT = "next"  # after the previous one: use it
+    INVALID = "invalid"  # not finite: ignore
+    STALE = "stale"  # repeated or slightly earlier: ignore
+    RESTART = "restart"  # far earlier: the clock restarted; start over
+
+
+class _StampGuard:
+    """Keeps message stamps increasing (module docstring)."""
+
+    def __init__(self) -> None:
+        self.last_s: float | None = None
+
+    def check(self, stamp_s: float, *, clock_reset_s: float) -> _Stamp:
+        if not math.isfinite(stamp_s):
+            return _Stamp.INVALID
+        if self.last_s is None or stamp_s > self.last_s:
+            return _Stamp.NEXT
+        if stamp_s <= self.last_s - clock_reset_s:
+            return _Stamp.RESTART
+        return _Stamp.STALE
+
+    def accept(self, stamp_s: float) -> None:
+        self.last_s = stamp_s
+
+    def reset(self) -> None:
+        self.last_s = None
+
+
+def _stamp_problem(problems: _Problems, what: str, verdict: _Stamp, stamp_s: float,
+                   last_s: float | None) -> None:  # fmt: skip
+    if verdict is _Stamp.INVALID:
+        problems.report("stamp", f"{what}: stamp {stamp_s} s is not a finite time: ignored")
+    else:
+        problems.report(
+            "stamp",
+            f"{what}: stamp {stamp_s:.6f} s is not after the previous {last_s:.6f} s "
+            "(out of order or repeated): ignored",
+        )
+
+
+def _decode(msg: ImageData | CompressedImageData) -> npt.NDArray[np.uint8]:
+    given: object = msg  # object: adapters may pass anything
+    if isinstance(given, ImageData):
+        return image_to_array(given)
+    if isinstance(given, CompressedImageData):
+        return compressed_to_array(given)
+    text = f"expected an ImageData or CompressedImageData, got {type(given).__name__}"
+    raise InputError(text)
+
+
+def _run_with(**sections: Any) -> RunConfig:  # RunConfig sections by name
+    try:
+        return replace(RunConfig(), **sections)
+    except (TypeError, ValueError) as exc:
+        raise ConfigError(str(exc)) from None
+
+
+def _check_type(name: str, value: object, kind: type) -> None:
+    if not isinstance(value, kind):
+        msg = f"{name}: expected a {kind.__name__}, got {type(value).__name__}"
+        raise ConfigError(msg)
+
+
+class _Intrinsics:
+    """The principal point source of a tau-computing core: CameraInfo / YAML intrinsics."""
+
+    def __init__(self, log: LogFn) -> None:
+        self._log = log
+        self.camera: CameraIntrinsics | None = None
+        self._scaled_for: tuple[int, int] | None = None
+
+    def set(self, intrinsics: CameraIntrinsics) -> None:
+        given: object = intrinsics
+        if not isinstance(given, CameraIntrinsics):
+            msg = f"set_intrinsics: expected CameraIntrinsics, got {type(given).__name__}"
+            raise InputError(msg)
+        if intrinsics == self.camera:
+            return  # CameraInfo repeats with every frame
+        self.camera = intrinsics
+        self._scaled_for = None
+        self._log(
+            f"camera intrinsics {intrinsics.width}x{intrinsics.height}: principal point "
+            f"({intrinsics.cx:.2f}, {intrinsics.cy:.2f}) px replaces the image-centre default"
+        )
+
+    def principal_point(self, width: int, height: int) -> tuple[float, float] | None:
+        camera = self.camera
+        if camera is None:
+            return None
+        if (width, height) != (camera.width, camera.height) and self._scaled_for != (width, height):
+            self._scaled_for = (width, height)
+            cx, cy = camera.principal_point_px(width=width, height=height)
+            self._log(
+                f"images are {width}x{height} but the intrinsics are for "
+                f"{camera.width}x{camera.height}: principal point scaled to ({cx:.2f}, {cy:.2f}) px"
+            )
+        return camera.principal_point_px(width=width, height=height)
+
+
+def _taus_message(out: TauStageOutput, *, height: int, width: int, frame_id: str) -> TauValuesData:
+    """The TauValues of one frame: per-frame region taus and the per-feature samples."""
+    return taus_to_wire(
+        out.frame_taus.to_roi_taus(),
+        height=height,
+        width=width,
+        frame_id=frame_id,
+        samples=out.samples,
+    )
+
+
+class _Watchdog:
+    """Zero speed while there is no valid perception (module docstring, Safety)."""
+
+    def __init__(self, log: LogFn, what: str) -> None:
+        self._log = log
+        self._what = what
+        self.perceiving = False  # a valid perception arrived and has not timed out
+        self._restart = False  # the next valid perception restarts the cycle
+        self._seen_since_tick = False
+        self._last_valid_tick_s: float | None = None
+
+    def valid(self) -> bool:
+        """Note a valid perception; True when the cycle must restart (after a timeout)."""
+        restart = self._restart
+        if restart:
+            self._log(f"{self._what}: valid perception again: driving")
+        self.perceiving = True
+        self._restart = False
+        self._seen_since_tick = True
+        return restart
+
+    def tick(self, now_s: float, *, timeout_s: float) -> bool:
+        """Advance the timer clock; True when the command must be zero now."""
+        last = self._last_valid_tick_s
+        if self._seen_since_tick or last is None or now_s < last:
+            self._last_valid_tick_s = last = now_s
+            self._seen_since_tick = False
+        if self.perceiving and now_s - last >= timeout_s:
+            self._log(
+                f"{self._what}: no valid perception for {now_s - last:.2f} s "
+                f"(safety.lost_timeout_s = {timeout_s:g} s): stopping"
+            )
+            self.perceiving = False
+            self._restart = True
+        return not self.perceiving
+
+
+class _Ticked(Protocol):
+    """What :func:`_tick` reads and sets on a core (the controller's and the combined node's)."""
+
+    _problems: _Problems
+    _watchdog: _Watchdog
+    _twist: TwistData
+
+    @property
+    def node_name(self) -> str:
+        """The node's name, for messages."""
+        ...
+
+    @property
+    def run_config(self) -> RunConfig:
+        """The configuration in use."""
+        ...
+
+
+def _tick(core: _Ticked, now_s: float) -> TwistData | None:
+    try:
+        now = float(now_s)
+    except (TypeError, ValueError):
+        now = math.nan
+    if not math.isfinite(now):
+        core._problems.report("clock", f"{core.node_name}: tick at {now_s!r} is not a finite time")
+        return TwistData.stop() if not core._watchdog.perceiving else None
+    if core._watchdog.tick(now, timeout_s=core.run_config.safety.lost_timeout_s):
+        core._twist = TwistData.stop()
+        return core._twist
+    return None

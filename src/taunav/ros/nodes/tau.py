@@ -1,0 +1,178 @@
+"""The Tau Computation node's core (thesis 5.2): OpticalFlow in, TauValues (per frame) out."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Final
+
+from taunav.errors import InputError, TaunavError
+from taunav.perception.intrinsics import intrinsics_from_camera_info
+from taunav.perception.roi import LayoutPreset, RoiLayout, TauFilterConfig
+from taunav.perception.tau import check_principal_point
+from taunav.pipeline import TauStage
+from taunav.ros.convert import flow_from_wire
+from taunav.ros.nodes.common import (
+    _check_type,
+    _default_log,
+    _Intrinsics,
+    _Problems,
+    _run_with,
+    _Stamp,
+    _stamp_problem,
+    _StampGuard,
+    _taus_message,
+)
+from taunav.ros.params import NodeOptions
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    from taunav.config import RunConfig
+    from taunav.perception.intrinsics import CameraIntrinsics
+    from taunav.ros.convert import OpticalFlowData, TauValuesData
+    from taunav.ros.nodes.common import LogFn
+
+__all__ = ["TauCore"]
+
+
+class TauCore:
+    """The Tau Computation node (thesis 5.2): OpticalFlow in, TauValues (per frame) out.
+
+    The pipeline's :class:`~taunav.pipeline.TauStage`: each TauValues holds the thesis's
+    per-frame region taus and the frame's per-feature samples, which the Controller pools.
+
+    Args:
+        layout: Regions; None = the reference rectangles (parameter ``layout``, a preset).
+        config: Trim and minimum count (parameters ``tau.*``); None = defaults.
+        principal_point_px: (cx, cy) origin of tau in pixels; None = the image centre
+            ``((W - 1) / 2, (H - 1) / 2)``. Intrinsics (:meth:`set_intrinsics`) replace it.
+        undistort: Undistort feature positions with the intrinsics' distortion before tau
+            (parameter ``node.undistort``).
+        log: Where problems are reported.
+
+    Raises:
+        ConfigError: For a wrong layout or config type.
+        InputError: If ``principal_point_px`` is not two finite numbers.
+    """
+
+    node_name: Final = "tau_computation"
+
+    def __init__(
+        self,
+        *,
+        layout: RoiLayout | None = None,
+        config: TauFilterConfig | None = None,
+        principal_point_px: tuple[float, float] | None = None,
+        undistort: bool = False,
+        log: LogFn = _default_log,
+    ) -> None:
+        tau_config = TauFilterConfig() if config is None else config
+        _check_type("TauCore config", tau_config, TauFilterConfig)
+        chosen = RoiLayout.reference() if layout is None else layout
+        _check_type("TauCore layout", chosen, RoiLayout)
+        preset = _preset_of(chosen)
+        self._custom_layout = None if preset is not None else chosen
+        self._run = _run_with(tau=tau_config, layout=preset or LayoutPreset.REFERENCE)
+        self._options = NodeOptions(undistort=undistort)
+        self._fixed_point = (
+            None
+            if principal_point_px is None
+            else check_principal_point(principal_point_px, width_px=1, height_px=1)
+        )
+        self._stage = self._make_stage(chosen)
+        self._log = log
+        self._problems = _Problems(log)
+        self._intrinsics = _Intrinsics(log)
+        self._guard = _StampGuard()
+
+    def _make_stage(self, layout: RoiLayout) -> TauStage:
+        return TauStage(
+            layout=layout,
+            config=self._run.tau,
+            principal_point_px=self._fixed_point,
+            undistort=self._options.undistort,
+        )
+
+    @property
+    def layout(self) -> RoiLayout:
+        """The regions in use."""
+        return self._stage.layout
+
+    @property
+    def config(self) -> TauFilterConfig:
+        """The filtering options in use."""
+        return self._run.tau
+
+    @property
+    def intrinsics(self) -> CameraIntrinsics | None:
+        """The camera intrinsics, once known."""
+        return self._intrinsics.camera
+
+    @property
+    def run_config(self) -> RunConfig:
+        """The configuration the node's parameters address."""
+        return self._run
+
+    @property
+    def options(self) -> NodeOptions:
+        """The node options."""
+        return self._options
+
+    def reconfigure(self, run_config: RunConfig, options: NodeOptions) -> None:
+        """Use new parameters; a new ``layout`` preset replaces a custom layout."""
+        layout = self._stage.layout
+        if run_config.layout is not self._run.layout or self._custom_layout is None:
+            layout = RoiLayout.preset(run_config.layout)
+            self._custom_layout = None
+        self._run, self._options = run_config, options
+        self._stage = self._make_stage(layout)
+        self._stage.set_intrinsics(self._intrinsics.camera)
+
+    def set_intrinsics(self, intrinsics: CameraIntrinsics) -> None:
+        """Measure tau from the calibrated principal point (scaled if the images differ in size).
+
+        Raises:
+            InputError: If ``intrinsics`` is not a CameraIntrinsics.
+        """
+        self._intrinsics.set(intrinsics)
+        self._stage.set_intrinsics(self._intrinsics.camera)
+
+    def on_camera_info(
+        self, *, height: int, width: int, k: Sequence[float], d: Sequence[float]
+    ) -> bool:
+        """Take the intrinsics of a sensor_msgs/CameraInfo; logs and returns False if unusable."""
+        try:
+            self.set_intrinsics(intrinsics_from_camera_info(height, width, k, d))
+        except InputError as exc:
+            self._problems.report("camera_info", f"tau_computation: CameraInfo ignored: {exc}")
+            return False
+        return True
+
+    def principal_point_px(self, *, width: int, height: int) -> tuple[float, float]:
+        """The (cx, cy) tau is measured from for images of this size (TauStage's rule)."""
+        self._intrinsics.principal_point(width, height)  # logs a size mismatch once
+        return self._stage.principal_point_px(width=width, height=height)
+
+    def on_flow(self, msg: OpticalFlowData) -> TauValuesData | None:
+        """Region taus of one frame (thesis 5.2), or None for an unusable message (logged)."""
+        try:
+            field = flow_from_wire(msg)
+        except TaunavError as exc:
+            self._problems.report("flow", f"tau_computation: OpticalFlow dropped: {exc}")
+            return None
+        verdict = self._guard.check(field.stamp_s, clock_reset_s=self._run.safety.clock_reset_s)
+        if verdict is _Stamp.STALE:
+            _stamp_problem(self._problems, "tau_computation OpticalFlow", verdict, field.stamp_s,
+                           self._guard.last_s)  # fmt: skip
+            return None
+        self._guard.accept(field.stamp_s)
+        self.principal_point_px(width=field.width_px, height=field.height_px)
+        out = self._stage.update(field)
+        self._problems.recovered()
+        return _taus_message(out, height=msg.height, width=msg.width, frame_id=msg.frame_id)
+
+
+def _preset_of(layout: RoiLayout) -> LayoutPreset | None:
+    for preset in LayoutPreset:
+        if RoiLayout.preset(preset) == layout:
+            return preset
+    return None

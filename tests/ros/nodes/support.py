@@ -1,0 +1,64 @@
+"""Frames, messages and a log collector shared by the node core tests."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import cv2
+import numpy as np
+from hypothesis import strategies as st
+
+from taunav import RoiTaus
+from taunav.perception import FrameSamples, RoiLayout
+from taunav.ros.core import ImageData, TauValuesData, array_to_image, taus_to_wire
+from taunav.types import REGION_NAMES
+
+NAN = math.nan
+HZ = 30.0
+W, H = 752, 480
+# Robot 0.5 m from the right wall of a 2 m corridor (tests/control/test_laws): u = 0.2 rad/s.
+CORRIDOR = RoiTaus(far_left=0.75, left=1.5, centre=NAN, right=0.5, far_right=0.25)
+
+
+class Log(list[str]):
+    """Collects what a core logs."""
+
+    def __call__(self, text: str) -> None:
+        self.append(text)
+
+
+def texture(height: int = 120, width: int = 188, *, seed: int = 0) -> np.ndarray:
+    noise = np.random.default_rng(seed).integers(0, 256, size=(height + 40, width + 40))
+    return cv2.GaussianBlur(noise.astype(np.uint8), (5, 5), 1.5)
+
+
+def shifted(frame: np.ndarray, k: int, *, height: int = 120, width: int = 188) -> np.ndarray:
+    # The camera pans: the scene moves k px to the right.
+    return np.ascontiguousarray(frame[20 : 20 + height, 20 - k : 20 - k + width])
+
+
+def image(frame: np.ndarray, k: int, *, hz: float = HZ) -> ImageData:
+    return array_to_image(frame, stamp_s=100.0 + k / hz, frame_id="front_camera")
+
+
+def taus_msg(
+    stamp_s: float, taus: RoiTaus = CORRIDOR, *, per_region: int = 12, dt_s: float = 1 / HZ
+) -> TauValuesData:
+    # Each valid region carries `per_region` features all of its tau: after the 15 % trim
+    # (int(0.15 * 12) = 1 at each end) 10 remain, so the frame's own taus are exact, and so is
+    # the trimmed mean pooled over any number of such frames.
+    names = RoiLayout.reference().names
+    values = dict(zip(REGION_NAMES, taus.as_array(), strict=True))
+    samples = FrameSamples(
+        names,
+        tuple(np.full(0 if math.isnan(values[n]) else per_region, values[n]) for n in names),
+        stamp_s=stamp_s,
+        dt_s=dt_s,
+    )
+    return taus_to_wire(
+        dataclasses.replace(taus, stamp_s=stamp_s), height=H, width=W, samples=samples
+    )
+
+
+finite_or_not = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.just(1.0))
