@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import cv2
@@ -10,9 +9,8 @@ import numpy as np
 from hypothesis import strategies as st
 
 from taunav import RoiTaus
-from taunav.perception import FrameSamples, RoiLayout
-from taunav.ros.core import ImageData, TauValuesData, array_to_image, taus_to_wire
-from taunav.types import REGION_NAMES
+from taunav.ros.core import ImageData, TauValuesData, array_to_image
+from tests.ros.wire_support import tau_values
 
 NAN = math.nan
 HZ = 30.0
@@ -45,20 +43,8 @@ def image(frame: np.ndarray, k: int, *, hz: float = HZ) -> ImageData:
 def taus_msg(
     stamp_s: float, taus: RoiTaus = CORRIDOR, *, per_region: int = 12, dt_s: float = 1 / HZ
 ) -> TauValuesData:
-    # Each valid region carries `per_region` features all of its tau: after the 15 % trim
-    # (int(0.15 * 12) = 1 at each end) 10 remain, so the frame's own taus are exact, and so is
-    # the trimmed mean pooled over any number of such frames.
-    names = RoiLayout.reference().names
-    values = dict(zip(REGION_NAMES, taus.as_array(), strict=True))
-    samples = FrameSamples(
-        names,
-        tuple(np.full(0 if math.isnan(values[n]) else per_region, values[n]) for n in names),
-        stamp_s=stamp_s,
-        dt_s=dt_s,
-    )
-    return taus_to_wire(
-        dataclasses.replace(taus, stamp_s=stamp_s), height=H, width=W, samples=samples
-    )
+    """A TauValues as the Tau node sends it, exact for ``taus`` (tests.ros.wire_support)."""
+    return tau_values(taus, stamp_s=stamp_s, dt_s=dt_s, per_region=per_region, height=H, width=W)
 
 
 finite_or_not = st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.just(1.0))
