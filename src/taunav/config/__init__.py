@@ -7,7 +7,8 @@ from here, and a robot-side node that imports its configuration loads nothing of
 - :mod:`taunav.config.camera`: ``camera.*``; :mod:`taunav.config.robot`: ``robot.*``;
   :mod:`taunav.config.perception`: ``perception.*``, ``tau.*``, ``layout``;
   :mod:`taunav.config.control`: ``spa.*``, ``laws.*``, ``scene.*``, ``safety.*``, ``obstacle.*``;
-  :mod:`taunav.config.run`: ``sim.*``, the whole :class:`RunConfig` and the pipeline's part.
+  :mod:`taunav.config.sensor`: ``sensor.*``; :mod:`taunav.config.run`: ``sim.*``, the whole
+  :class:`RunConfig` and the pipeline's part.
 - :mod:`taunav.config.overrides`: dotted keys, coercion, ``--config`` files and ``--set``
   options, with "did you mean" for unknown keys.
 """
@@ -52,6 +53,7 @@ from taunav.config.run import (
     SimConfig,
     run_config,
 )
+from taunav.config.sensor import SensorConfig, SensorEffects, SensorProfile
 
 __all__ = [
     "DEFAULT_SPEED_MPS",
@@ -73,6 +75,9 @@ __all__ = [
     "RunConfig",
     "SafetyConfig",
     "SceneConfig",
+    "SensorConfig",
+    "SensorEffects",
+    "SensorProfile",
     "SimConfig",
     "SingleWallSetpoint",
     "SpaConfig",

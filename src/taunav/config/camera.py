@@ -16,7 +16,7 @@ import numpy.typing as npt
 
 from taunav.errors import ConfigError
 
-__all__ = ["CameraConfig", "CameraPreset"]
+__all__ = ["CameraConfig", "CameraPreset", "radial_fold_radius"]
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -61,6 +61,24 @@ def _config_number(name: str, value: object, *, low: float, high: float | None =
     return number
 
 
+def radial_fold_radius(k1: float, k2: float) -> float:
+    """Undistorted normalised radius where the radial model r (1 + k1 r^2 + k2 r^4) folds over.
+
+    The smallest r > 0 where d/dr [r (1 + k1 r^2 + k2 r^4)] = 1 + 3 k1 r^2 + 5 k2 r^4 reaches 0:
+    beyond it the model maps farther rays nearer the centre. inf when it never does.
+    """
+    if k2 == 0.0:
+        return math.inf if k1 >= 0.0 else math.sqrt(-1.0 / (3.0 * k1))
+    discriminant = 9.0 * k1 * k1 - 20.0 * k2
+    if discriminant < 0.0:
+        return math.inf
+    root = math.sqrt(discriminant)
+    squares = [
+        s for s in ((-3.0 * k1 - root) / (10.0 * k2), (-3.0 * k1 + root) / (10.0 * k2)) if s > 0.0
+    ]
+    return math.sqrt(min(squares)) if squares else math.inf
+
+
 def _config_size(name: str, value: object) -> int:
     number = _config_number(name, value, low=1.0, high=16385.0)
     if number != int(number):
@@ -92,6 +110,13 @@ class CameraConfig:
         principal_x_px: Override of the principal point's column; None means the image centre,
             (width_px - 1) / 2.
         principal_y_px: Override of the principal point's row; None means (height_px - 1) / 2.
+        k1: Radial lens distortion, second order (OpenCV model, dimensionless): a ray at
+            normalised pinhole radius r is imaged at r (1 + k1 r^2 + k2 r^4); 0 = none, < 0
+            barrel (a wide-angle lens, e.g. -0.3), > 0 pincushion. The pinhole intrinsics are
+            then those of the calibration (fx from ``hfov_deg`` or ``focal_x_px``), the frames
+            are distorted, and the run's pipeline undistorts feature positions with them. The
+            model must not fold over inside the image (a ConfigError says when it does).
+        k2: Radial lens distortion, fourth order (OpenCV ``k2``); 0 = none.
     """
 
     width_px: int = 752
@@ -103,6 +128,8 @@ class CameraConfig:
     focal_y_px: float | None = None
     principal_x_px: float | None = None
     principal_y_px: float | None = None
+    k1: float = 0.0
+    k2: float = 0.0
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "width_px", _config_size("width_px", self.width_px))
@@ -119,6 +146,35 @@ class CameraConfig:
             if getattr(self, name) is not None:
                 value = _config_number(name, getattr(self, name), low=-math.inf)
                 object.__setattr__(self, name, value)
+        for name in ("k1", "k2"):
+            object.__setattr__(self, name, _config_number(name, getattr(self, name), low=-math.inf))
+        if self.has_distortion:
+            self._check_distortion()
+
+    def _check_distortion(self) -> None:
+        """ConfigError unless the radial model maps every pixel of the image to one ray."""
+        fold = radial_fold_radius(self.k1, self.k2)
+        if not math.isfinite(fold):
+            return
+        reach = fold * (1.0 + self.k1 * fold**2 + self.k2 * fold**4)
+        # The image extends half a pixel beyond the outer pixel centres.
+        corners_x = (
+            (-0.5 - self.cx_px) / self.fx_px,
+            (self.width_px - 0.5 - self.cx_px) / self.fx_px,
+        )
+        corners_y = (
+            (-0.5 - self.cy_px) / self.fy_px,
+            (self.height_px - 0.5 - self.cy_px) / self.fy_px,
+        )
+        corner = max(math.hypot(x, y) for x in corners_x for y in corners_y)
+        if corner >= reach:
+            msg = (
+                f"camera.k1: with k1={self.k1:g}, k2={self.k2:g} the lens model folds over at "
+                f"normalised radius {fold:.3g} (imaged at {reach:.3g}), inside the image "
+                f"(its corners are at {corner:.3g}); expected a lens that maps the whole image: "
+                "a smaller |k1|, a k2 > 0, or a longer focal length (hfov_deg, focal_x_px)"
+            )
+            raise ConfigError(msg)
 
     @classmethod
     def from_preset(cls, preset: CameraPreset | str, **overrides: Any) -> CameraConfig:
@@ -176,6 +232,16 @@ class CameraConfig:
         top = math.atan((self.cy_px + 0.5) / self.fy_px)
         bottom = math.atan((self.height_px - 0.5 - self.cy_px) / self.fy_px)
         return math.degrees(top + bottom)
+
+    @property
+    def has_distortion(self) -> bool:
+        """Whether the lens distorts (k1 or k2 non-zero)."""
+        return self.k1 != 0.0 or self.k2 != 0.0
+
+    @property
+    def distortion(self) -> tuple[float, float, float, float]:
+        """OpenCV distortion coefficients (k1, k2, p1, p2): no tangential terms."""
+        return (self.k1, self.k2, 0.0, 0.0)
 
     @property
     def period_s(self) -> float:

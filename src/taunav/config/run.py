@@ -24,6 +24,7 @@ from taunav.config.control import (
 from taunav.config.overrides import apply_overrides
 from taunav.config.perception import LayoutPreset, TauFilterConfig, TrackerConfig
 from taunav.config.robot import RobotConfig
+from taunav.config.sensor import SensorConfig
 from taunav.errors import ConfigError
 
 if TYPE_CHECKING:
@@ -177,6 +178,9 @@ class RunConfig:
         camera: Camera model and mounting.
         robot: Kinematic model, limits and cruising speed.
         sim: Physics rate and time limit.
+        sensor: Camera sensor realism: a profile (``ideal``, ``indoor``, ``dim``) and
+            overrides of its numbers (shading, vignetting, motion blur, gain, noise, gamma,
+            dropped frames); lens distortion is ``camera.k1``, ``camera.k2``.
         perception: Feature tracker.
         tau: Region filtering (trim, minimum count, early trim).
         layout: Region layout preset.
@@ -190,6 +194,7 @@ class RunConfig:
     camera: CameraConfig = field(default_factory=CameraConfig)
     robot: RobotConfig = field(default_factory=RobotConfig)
     sim: SimConfig = field(default_factory=SimConfig)
+    sensor: SensorConfig = field(default_factory=SensorConfig)
     perception: TrackerConfig = field(default_factory=TrackerConfig)
     tau: TauFilterConfig = field(default_factory=TauFilterConfig)
     layout: LayoutPreset = LayoutPreset.REFERENCE

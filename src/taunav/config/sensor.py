@@ -1,0 +1,257 @@
+"""Sensor section of the configuration: what a real camera adds to the renderer (``sensor.*``).
+
+``sensor.profile`` picks a documented set of numbers (:class:`SensorProfile`: ``ideal`` = the
+renderer's clean frames, ``indoor``, ``dim``); every other key overrides one number of the
+profile when given (None = the profile's). :meth:`SensorConfig.resolve` gives the numbers the
+simulator applies (:class:`SensorEffects`). Lens distortion is the camera's (``camera.k1``,
+``camera.k2``: :mod:`taunav.config.camera`), since perception must know it like a calibration.
+
+The simulator applies the effects in the order a camera produces them (docs/sensor.md):
+scene radiance (shading, :mod:`taunav.sim.renderer`) -> lens (distortion, vignetting, motion
+blur) -> sensor (exposure gain, noise) -> gamma encoding and quantisation to uint8
+(:mod:`taunav.sim.sensor`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from enum import Enum
+from typing import Final
+
+from taunav.errors import ConfigError
+
+__all__ = ["SensorConfig", "SensorEffects", "SensorProfile", "check_shading"]
+
+#: Most renders averaged over one exposure.
+_MAX_BLUR_SAMPLES: Final = 64
+
+
+class SensorProfile(Enum):
+    """Named sets of sensor numbers (docs/sensor.md lists them)."""
+
+    #: Every effect off: the renderer's frames as they are, bit for bit.
+    IDEAL = "ideal"
+    #: An ordinary camera in a lit room: noise 5, jitter 0.08, 1/120 s, 3 % drops, shading 0.5,
+    #: vignetting 0.25.
+    INDOOR = "indoor"
+    #: A dim room: noise 9, jitter 0.12, 1/60 s, 5 % drops, stronger shading and vignetting.
+    DIM = "dim"
+
+
+def _number(
+    name: str, value: object, *, low: float, high: float = math.inf, open_high: bool = False
+) -> float:
+    """The value as a float in [low, high] ([low, high) if open_high), else a ConfigError."""
+    number = math.nan
+    if not isinstance(value, bool) and isinstance(value, int | float):
+        number = float(value)
+    inside = (
+        math.isfinite(number) and low <= number and (number < high if open_high else number <= high)
+    )
+    if not inside:
+        bound = ")" if open_high else "]"
+        where = f">= {low:g}" if high == math.inf else f"in [{low:g}, {high:g}{bound}"
+        msg = f"sensor.{name}: expected a finite number {where}, got {value!r}"
+        raise ConfigError(msg)
+    return number
+
+
+def check_shading(shading: object, shading_falloff_m: object) -> tuple[float, float]:
+    """Validated (shading, shading_falloff_m) (the renderer's options use this too).
+
+    Raises:
+        ConfigError: Naming ``sensor.shading`` or ``sensor.shading_falloff_m``.
+    """
+    return (
+        _number("shading", shading, low=0.0, high=1.0),
+        _number("shading_falloff_m", shading_falloff_m, low=0.0),
+    )
+
+
+@dataclass(frozen=True, kw_only=True)
+class SensorEffects:
+    """The resolved sensor numbers the simulator applies (:meth:`SensorConfig.resolve`).
+
+    The defaults switch every effect off. Gains and noise act on the renderer's gray levels as
+    they are; ``gamma`` > 1 treats them as linear light and encodes the result last.
+
+    Attributes:
+        noise_std_gray: Standard deviation of additive Gaussian pixel noise, gray levels (0-255,
+            before gamma), >= 0.
+        gain_jitter: Standard deviation of the log of the per-frame exposure gain, >= 0: each
+            frame is multiplied by exp(N(0, gain_jitter^2)), e.g. 0.05 for about +-5 %.
+        exposure_s: Exposure time over which motion blurs the image, s, >= 0; 0 = no blur. At
+            most one frame period (the environment checks).
+        blur_samples: Renders averaged over the exposure when exposure_s > 0, 2-64.
+        drop_probability: Probability that a frame is dropped, in [0, 1).
+        shading: Strength of the light carried at the camera, in [0, 1]: a surface's
+            radiance is scaled by (1 - shading) + shading * cos(incidence) / falloff
+            (docs/sensor.md); 0 = flat (off).
+        shading_falloff_m: Distance at which the camera-borne light halves, metres, >= 0:
+            falloff = 1 + distance / shading_falloff_m; 0 = no falloff.
+        vignetting: Fraction of the light lost in the image corners, in [0, 1): a cos^4-shaped
+            radial gain, 1 at the principal point and 1 - vignetting in the farthest corner.
+        gamma: Encoding gamma, in [1, 4]: out = 255 (v / 255)^(1 / gamma); 1 = linear (off),
+            2.2 = the usual camera encoding.
+    """
+
+    noise_std_gray: float = 0.0
+    gain_jitter: float = 0.0
+    exposure_s: float = 0.0
+    blur_samples: int = 3
+    drop_probability: float = 0.0
+    shading: float = 0.0
+    shading_falloff_m: float = 0.0
+    vignetting: float = 0.0
+    gamma: float = 1.0
+
+    def __post_init__(self) -> None:
+        for name in ("noise_std_gray", "gain_jitter", "exposure_s"):
+            object.__setattr__(self, name, _number(name, getattr(self, name), low=0.0))
+        samples: object = self.blur_samples
+        if (
+            isinstance(samples, bool)
+            or not isinstance(samples, int)
+            or not 2 <= samples <= _MAX_BLUR_SAMPLES
+        ):
+            msg = (
+                f"sensor.blur_samples: expected an integer in [2, {_MAX_BLUR_SAMPLES}], "
+                f"got {samples!r}"
+            )
+            raise ConfigError(msg)
+        drop = _number("drop_probability", self.drop_probability, low=0.0, high=1.0, open_high=True)
+        object.__setattr__(self, "drop_probability", drop)
+        shading, falloff = check_shading(self.shading, self.shading_falloff_m)
+        object.__setattr__(self, "shading", shading)
+        object.__setattr__(self, "shading_falloff_m", falloff)
+        vignetting = _number("vignetting", self.vignetting, low=0.0, high=1.0, open_high=True)
+        object.__setattr__(self, "vignetting", vignetting)
+        object.__setattr__(self, "gamma", _number("gamma", self.gamma, low=1.0, high=4.0))
+
+    @property
+    def enabled(self) -> bool:
+        """Whether any effect after the render (all but shading) changes the frames."""
+        return (
+            self.noise_std_gray > 0.0
+            or self.gain_jitter > 0.0
+            or self.exposure_s > 0.0
+            or self.drop_probability > 0.0
+            or self.vignetting > 0.0
+            or self.gamma != 1.0
+        )
+
+    @property
+    def blurs(self) -> bool:
+        """Whether frames are averaged over the exposure."""
+        return self.exposure_s > 0.0
+
+    @property
+    def ideal(self) -> bool:
+        """Whether nothing at all changes the renderer's frames (shading included)."""
+        return not self.enabled and self.shading == 0.0
+
+
+#: The numbers of each profile (docs/sensor.md explains the choices).
+_PROFILES: Final[dict[SensorProfile, SensorEffects]] = {
+    SensorProfile.IDEAL: SensorEffects(),
+    SensorProfile.INDOOR: SensorEffects(
+        noise_std_gray=5.0,
+        gain_jitter=0.08,
+        exposure_s=1.0 / 120.0,
+        blur_samples=3,
+        drop_probability=0.03,
+        shading=0.5,
+        shading_falloff_m=10.0,
+        vignetting=0.25,
+    ),
+    SensorProfile.DIM: SensorEffects(
+        noise_std_gray=9.0,
+        gain_jitter=0.12,
+        exposure_s=1.0 / 60.0,
+        blur_samples=3,
+        drop_probability=0.05,
+        shading=0.7,
+        shading_falloff_m=6.0,
+        vignetting=0.4,
+    ),
+}
+
+
+@dataclass(frozen=True, kw_only=True)
+class SensorConfig:
+    """Camera sensor realism: a profile and per-number overrides (default: ``ideal``, all off).
+
+    Every key but ``profile`` is None by default, meaning the profile's number; a value given
+    replaces it (``sensor: {profile: indoor, noise_std_gray: 2}``). The numbers are checked when
+    the section is made; :meth:`resolve` returns them. Lens distortion is ``camera.k1``,
+    ``camera.k2``.
+
+    Attributes:
+        profile: Named numbers: ``ideal`` (everything off, the renderer's frames bit for bit),
+            ``indoor`` (an ordinary camera in a lit room) or ``dim`` (a dim room: longer
+            exposure, more gain, more noise); docs/sensor.md lists them.
+        noise_std_gray: Gaussian pixel noise, standard deviation in gray levels (0-255, before
+            gamma), >= 0. Profiles: ideal 0, indoor 5, dim 9.
+        gain_jitter: Standard deviation of the log of the per-frame exposure gain (auto
+            exposure flicker), >= 0. Profiles: 0, 0.08, 0.12.
+        exposure_s: Exposure time, s, over which motion blurs the frame, >= 0 and at most one
+            frame period (1 / camera.rate_hz); 0 = no blur. Profiles: 0, 1/120, 1/60.
+        blur_samples: Renders averaged over the exposure, integer 2-64. Profiles: 3.
+        drop_probability: Probability that a frame is dropped (the last one is repeated and
+            flagged), in [0, 1). Profiles: 0, 0.03, 0.05.
+        shading: Strength of a light at the camera, in [0, 1]: surfaces seen at a grazing angle
+            or far away are darker, radiance times (1 - shading) + shading * cos(incidence) /
+            (1 + distance / shading_falloff_m); 0 = flat. Profiles: 0, 0.5, 0.7.
+        shading_falloff_m: Distance at which that light halves, metres, >= 0; 0 = no falloff.
+            Profiles: 0, 10, 6.
+        vignetting: Fraction of light lost in the image's farthest corner, in [0, 1), with a
+            cos^4-shaped fall from the principal point. Profiles: 0, 0.25, 0.4.
+        gamma: Encoding gamma, in [1, 4], for worlds whose gray levels are linear light: out =
+            255 (v / 255)^(1 / gamma); 1 = off. The bundled worlds' gray levels are already
+            what a camera delivers, so every profile keeps 1 (docs/sensor.md).
+    """
+
+    profile: SensorProfile = SensorProfile.IDEAL
+    noise_std_gray: float | None = None
+    gain_jitter: float | None = None
+    exposure_s: float | None = None
+    blur_samples: int | None = None
+    drop_probability: float | None = None
+    shading: float | None = None
+    shading_falloff_m: float | None = None
+    vignetting: float | None = None
+    gamma: float | None = None
+
+    def __post_init__(self) -> None:
+        profile: object = self.profile
+        if not isinstance(profile, SensorProfile):
+            names = ", ".join(p.value for p in SensorProfile)
+            msg = f"sensor.profile: expected one of {names}, got {profile!r}"
+            raise ConfigError(msg)
+        self.resolve()  # the numbers are checked once, where they are resolved
+
+    def resolve(self) -> SensorEffects:
+        """The profile's numbers with the given overrides.
+
+        Raises:
+            ConfigError: Naming the key, for a value out of its range.
+        """
+        base = _PROFILES[self.profile]
+        overrides = {
+            f.name: getattr(self, f.name)
+            for f in dataclasses.fields(self)
+            if f.name != "profile" and getattr(self, f.name) is not None
+        }
+        return dataclasses.replace(base, **overrides) if overrides else base
+
+    @property
+    def enabled(self) -> bool:
+        """Whether any effect after the render changes the frames (``SensorEffects.enabled``)."""
+        return self.resolve().enabled
+
+    @property
+    def blurs(self) -> bool:
+        """Whether frames are averaged over the exposure."""
+        return self.resolve().blurs
