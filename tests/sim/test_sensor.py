@@ -1,4 +1,7 @@
-"""Sensor effects of taunav.sim.sensor: pins on flat images, determinism, validation."""
+"""Sensor effects of taunav.sim.sensor: pins on flat images, determinism, validation.
+
+Vignetting and gamma pins too; the profiles' numbers are tests/config/test_sensor.py's.
+"""
 
 from __future__ import annotations
 
@@ -8,12 +11,19 @@ import numpy as np
 import pytest
 
 from taunav import ConfigError, InputError
+from taunav.sim.camera import CameraConfig
 from taunav.sim.sensor import (
     FrameEffects,
+    Sensor,
     SensorConfig,
+    SensorEffects,
+    SensorProfile,
     apply_sensor_effects,
     average_exposure,
     draw_frame_effects,
+    gamma_table,
+    resolve_sensor,
+    vignetting_gain,
 )
 
 
@@ -92,7 +102,7 @@ def test_drop_rate_and_first_frame() -> None:
 
 def test_average_exposure_is_the_mean_of_renders() -> None:
     mean = average_exposure([flat(0), flat(255), flat(60)])
-    assert mean.dtype == np.float64
+    assert mean.dtype == np.float32
     assert np.allclose(mean, 105.0)
     # A blurred mean of 127.5 rounds half to even: 128.
     out = apply_sensor_effects(
@@ -103,8 +113,12 @@ def test_average_exposure_is_the_mean_of_renders() -> None:
 
 
 def test_average_exposure_rejects_bad_renders() -> None:
-    with pytest.raises(InputError, match="at least one"):
+    with pytest.raises(InputError, match="1 to 257 renders"):
         average_exposure([])
+    with pytest.raises(InputError, match="1 to 257 renders"):
+        average_exposure([flat(0)] * 258)
+    # 257 renders of 255 still sum exactly in uint16.
+    assert np.all(average_exposure([flat(255)] * 257) == 255.0)
     with pytest.raises(InputError, match="renders\\[1\\]"):
         average_exposure([flat(0), flat(0, (10, 10))])
     with pytest.raises(InputError, match="uint8"):
@@ -134,3 +148,84 @@ def test_apply_rejects_non_finite_and_bad_shape() -> None:
 def test_config_validation(field: str, value: float) -> None:
     with pytest.raises(ConfigError, match=field):
         SensorConfig(**{field: value})  # type: ignore[arg-type]
+
+
+# -- vignetting and gamma ------------------------------------------------------------------------
+
+#: Principal point on a pixel centre, so the centre pixel is exactly on the optical axis.
+CENTRED = CameraConfig(
+    width_px=201, height_px=121, focal_x_px=100.0, principal_x_px=100.0, principal_y_px=60.0
+)
+
+
+def test_vignetting_pin() -> None:
+    # Documented: gain 1 - v (1 - c) / (1 - c_corner), c = 1 / (1 + rho^2)^2 (cos^4 of the
+    # ray's angle); 1 on the axis, exactly 1 - v in the farthest corner.
+    gain = vignetting_gain(CENTRED, 0.25)
+    assert gain.shape == (121, 201)
+    assert gain.dtype == np.float32
+    assert gain[60, 100] == 1.0
+    assert gain[0, 0] == pytest.approx(0.75, abs=1e-6)
+    assert gain[-1, -1] == pytest.approx(0.75, abs=1e-6)
+    assert gain.min() == pytest.approx(0.75, abs=1e-6)
+    # Half-way out along the row: rho = 0.5, c = 1 / 1.25^2 = 0.64; corner rho^2 = 1 + 0.36.
+    corner = 1.0 / (1.0 + 1.0 + 0.36) ** 2
+    assert gain[60, 150] == pytest.approx(1.0 - 0.25 * (1.0 - 0.64) / (1.0 - corner), abs=1e-6)
+    # Radially symmetric about the principal point, falling outwards.
+    assert gain[60, 50] == gain[60, 150]
+    assert np.all(np.diff(gain[60, 100:]) < 0.0)
+    assert np.all(vignetting_gain(CENTRED, 0.0) == 1.0)
+    # The default camera: the principal point between pixels, four equal corners.
+    default = vignetting_gain(CameraConfig(), 0.4)
+    assert default[[0, 0, -1, -1], [0, -1, 0, -1]] == pytest.approx([0.6] * 4, abs=1e-6)
+
+
+def test_vignetting_is_applied_to_frames() -> None:
+    sensor = Sensor(SensorConfig(vignetting=0.25), CENTRED)
+    out = sensor.expose(flat(200, (121, 201)), FrameEffects())
+    assert out[60, 100] == 200
+    assert out[0, 0] == 150
+    with pytest.raises(InputError, match="vignette"):
+        apply_sensor_effects(
+            flat(200, (121, 201)), FrameEffects(), config=SensorConfig(vignetting=0.25)
+        )
+
+
+def test_gamma_pin() -> None:
+    # Encoding: 255 (v / 255)^(1 / gamma); 64 -> 255 * 0.25098^(1 / 2.2) = 136.4 -> 136.
+    table = gamma_table(2.2)
+    assert table.shape == (255 * 16 + 1,)
+    assert (table[0], table[-1]) == (0, 255)
+    config = SensorConfig(gamma=2.2)
+    out = apply_sensor_effects(flat(64), FrameEffects(), config=config)
+    assert np.all(out == round(255 * (64 / 255) ** (1 / 2.2)))
+    assert np.all(apply_sensor_effects(flat(255), FrameEffects(), config=config) == 255)
+    # Monotonic, and the identity at gamma 1 (the default passes frames through).
+    assert np.all(np.diff(table.astype(int)) >= 0)
+    assert np.array_equal(gamma_table(1.0)[::16], np.arange(256))
+
+
+def test_sensor_stage_matches_the_functions() -> None:
+    config = SensorConfig(profile=SensorProfile.INDOOR, gamma=2.2)
+    sensor = Sensor(config, CENTRED)
+    assert sensor.effects == config.resolve()
+    assert sensor.vignette is not None
+    image = np.random.default_rng(0).integers(0, 256, (121, 201), dtype=np.uint8)
+    draws = sensor.draw(np.random.default_rng(4), can_drop=True)
+    assert draws == draw_frame_effects(np.random.default_rng(4), config=config)
+    expected = apply_sensor_effects(
+        image, draws, config=config.resolve(), vignette=vignetting_gain(CENTRED, 0.25)
+    )
+    np.testing.assert_array_equal(sensor.expose(image, draws), expected)
+    # All off: frames pass through unchanged.
+    plain = Sensor(None, CENTRED)
+    np.testing.assert_array_equal(plain.expose(image, FrameEffects()), image)
+
+
+def test_resolve_sensor() -> None:
+    assert resolve_sensor(None) == SensorEffects()
+    effects = SensorEffects(noise_std_gray=1.0)
+    assert resolve_sensor(effects) is effects
+    assert resolve_sensor(SensorConfig(noise_std_gray=1.0)) == effects
+    with pytest.raises(InputError, match="SensorConfig or SensorEffects"):
+        resolve_sensor({"noise_std_gray": 1.0})  # type: ignore[arg-type]

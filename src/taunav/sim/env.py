@@ -29,7 +29,7 @@ from taunav.sim.geometry import (
     footprint_clearance_m,
     obstacles_from_world,
 )
-from taunav.sim.renderer import Renderer
+from taunav.sim.renderer import Renderer, RenderOptions
 from taunav.sim.robot import (
     RobotConfig,
     RobotState,
@@ -38,19 +38,23 @@ from taunav.sim.robot import (
     step_robot,
     wrap_angle_rad,
 )
-from taunav.sim.sensor import (
-    SensorConfig,
-    apply_sensor_effects,
-    average_exposure,
-    draw_frame_effects,
-)
+from taunav.sim.sensor import Sensor, SensorConfig, SensorEffects, average_exposure, resolve_sensor
 from taunav.sim.world import Pose2D, World, load_world, random_start
 from taunav.types import Command, check_command
 
 if TYPE_CHECKING:
+    from taunav.config.run import RunConfig
     from taunav.sim.ground_truth import GroundTruth
 
-__all__ = ["DEFAULT_SEED", "FrameRenderer", "GroundTruthAccessor", "NavEnv", "make"]
+__all__ = [
+    "DEFAULT_SEED",
+    "FrameRenderer",
+    "GroundTruthAccessor",
+    "NavEnv",
+    "make",
+    "make_from_config",
+    "render_options",
+]
 
 #: Seed used by `NavEnv.reset` when none is given: every unseeded reset is the same run.
 DEFAULT_SEED = 0
@@ -127,7 +131,10 @@ class NavEnv:
     robot's centre inside the goal disc. Either ends the episode (`terminated`); the time limit
     truncates it. Stepping an ended episode raises InputError until `reset`.
 
-    Sensor effects (`SensorConfig`, off by default) draw from a child of the episode's Generator.
+    Sensor effects (`SensorConfig`, the ``sensor`` section, or its resolved `SensorEffects`; off
+    by default) draw from a child of the episode's Generator. Shading is the renderer's: the
+    environment's own renderer gets it from `sensor`; a `Renderer` passed in must have been
+    built with the same (`render_options`), else ConfigError.
     A dropped frame returns the last delivered image again with `info["frame_dropped"] = True`;
     `info["stamp_s"]` still advances (simulation time) while `info["frame_stamp_s"]` keeps the
     stamp at which the returned image was taken, so a consumer can skip it.
@@ -147,12 +154,15 @@ class NavEnv:
         robot: Robot; default `RobotConfig()` (Jackal-class skid-steer, 0.5 m/s cruise).
         physics_hz: Physics rate, > 0: each frame period is split into
             ceil(physics_hz / rate_hz) equal steps, so steps are at most 1 / physics_hz long.
-        sensor: Sensor effects; default none.
+        sensor: Sensor effects (a `SensorConfig` section or resolved `SensorEffects`); default
+            none.
         time_limit_s: Episode length; default the world's `time_limit_s`.
-        renderer: Renderer to use instead of `Renderer(world, camera)` (e.g. a cheaper stand-in).
+        renderer: Renderer to use instead of `Renderer(world, camera, options=render_options(
+            sensor))` (e.g. a cheaper stand-in).
 
     Raises:
-        ConfigError: If physics_hz, time_limit_s or the sensor exposure is out of range.
+        ConfigError: If physics_hz, time_limit_s or the sensor exposure is out of range, or a
+            `Renderer` passed in shades differently from `sensor`.
     """
 
     def __init__(
@@ -162,7 +172,7 @@ class NavEnv:
         camera: CameraConfig | None = None,
         robot: RobotConfig | None = None,
         physics_hz: float = 100.0,
-        sensor: SensorConfig | None = None,
+        sensor: SensorConfig | SensorEffects | None = None,
         time_limit_s: float | None = None,
         renderer: FrameRenderer | None = None,
     ) -> None:
@@ -173,7 +183,7 @@ class NavEnv:
         self._world = world
         self._camera = CameraConfig() if camera is None else camera
         self._robot = RobotConfig() if robot is None else robot
-        self._sensor = SensorConfig() if sensor is None else sensor
+        self._sensor = resolve_sensor(sensor)
         hz = float(physics_hz)
         if not (math.isfinite(hz) and hz > 0.0):
             msg = f"physics_hz: expected a finite number > 0, got {physics_hz!r}"
@@ -194,13 +204,26 @@ class NavEnv:
         self._substeps = max(1, math.ceil(hz / rate_hz - 1e-9))
         if self._sensor.exposure_s > 1.0 / rate_hz:
             msg = (
-                f"SensorConfig.exposure_s: expected at most one frame period "
+                f"sensor.exposure_s: expected at most one frame period "
                 f"(1 / camera.rate_hz = {1.0 / rate_hz} s), got {self._sensor.exposure_s}"
             )
             raise ConfigError(msg)
+        if isinstance(renderer, Renderer):
+            shading = (renderer.options.shading, renderer.options.shading_falloff_m)
+            wanted = (self._sensor.shading, self._sensor.shading_falloff_m)
+            if shading != wanted:
+                msg = (
+                    f"sensor.shading: the renderer passed in shades with (shading, "
+                    f"shading_falloff_m) = {shading}, the sensor asks for {wanted}; build it "
+                    "with options=render_options(sensor)"
+                )
+                raise ConfigError(msg)
         self._renderer: FrameRenderer = (
-            Renderer(world, self._camera) if renderer is None else renderer
+            Renderer(world, self._camera, options=render_options(self._sensor))
+            if renderer is None
+            else renderer
         )
+        self._sensor_stage = Sensor(self._sensor, self._camera)
         self._obstacles = obstacles_from_world(world)
 
         self._state: RobotState | None = None
@@ -236,8 +259,8 @@ class NavEnv:
         return self._robot
 
     @property
-    def sensor(self) -> SensorConfig:
-        """The sensor effects."""
+    def sensor(self) -> SensorEffects:
+        """The sensor effects (resolved from the section given)."""
         return self._sensor
 
     @property
@@ -479,11 +502,7 @@ class NavEnv:
     def _skip_capture(self) -> UInt8Image:
         """The last frame again (read-only), with this frame's sensor draws taken and dropped."""
         if self._sensor.enabled and self._sensor_rng is not None:
-            draw_frame_effects(
-                self._sensor_rng,
-                config=self._sensor,
-                can_drop=self._last_frame is not None,
-            )
+            self._sensor_stage.draw(self._sensor_rng, can_drop=self._last_frame is not None)
         last = self._last_frame
         if last is None:  # reset always renders; kept for type narrowing
             msg = "NavEnv.step: no frame yet; call reset() first"
@@ -497,10 +516,8 @@ class NavEnv:
         if not self._sensor.enabled or self._sensor_rng is None:
             frame = self._render(state.pose)
         else:
-            effects = draw_frame_effects(
-                self._sensor_rng,
-                config=self._sensor,
-                can_drop=can_drop and self._last_frame is not None,
+            effects = self._sensor_stage.draw(
+                self._sensor_rng, can_drop=can_drop and self._last_frame is not None
             )
             if effects.dropped and self._last_frame is not None:
                 return self._last_frame.copy(), True
@@ -517,10 +534,10 @@ class NavEnv:
                     )
                     for i in range(count)
                 ]
-                exposure: npt.NDArray[np.float64] | UInt8Image = average_exposure(renders)
+                exposure: npt.NDArray[np.floating[Any]] | UInt8Image = average_exposure(renders)
             else:
                 exposure = self._render(state.pose)
-            frame = apply_sensor_effects(exposure, effects, config=self._sensor)
+            frame = self._sensor_stage.expose(exposure, effects)
         self._last_frame = frame
         self._frame_stamp_s = stamp_s
         return frame.copy(), False
@@ -564,7 +581,7 @@ def make(
     camera: CameraConfig | None = None,
     robot: RobotConfig | None = None,
     physics_hz: float = 100.0,
-    sensor: SensorConfig | None = None,
+    sensor: SensorConfig | SensorEffects | None = None,
     time_limit_s: float | None = None,
     renderer: FrameRenderer | None = None,
 ) -> NavEnv:
@@ -576,9 +593,10 @@ def make(
         camera: Camera; default the MYNT EYE S1030 preset.
         robot: Robot; default Jackal-class skid-steer.
         physics_hz: Physics rate; steps are at most 1 / physics_hz long.
-        sensor: Sensor effects; default none.
+        sensor: Sensor effects (`SensorConfig` section or `SensorEffects`); default none.
         time_limit_s: Overrides the world's time limit.
-        renderer: Renderer to use instead of `Renderer(world, camera)`.
+        renderer: Renderer to use instead of `Renderer(world, camera, options=render_options(
+            sensor))`.
 
     Returns:
         The environment; call `reset(seed=...)` before `step`.
@@ -588,17 +606,7 @@ def make(
             malformed.
         ConfigError: If an option is out of range.
     """
-    given: object = world_or_path  # typed callers cannot get this wrong; untyped ones can
-    if isinstance(given, World):
-        world = given
-    elif isinstance(given, str | os.PathLike):
-        world = load_world(given)
-    else:
-        msg = (
-            f"make: expected a bundled world id, a path to a world file or a World, "
-            f"got {type(given).__name__}"
-        )
-        raise WorldError(msg)
+    world = _world(world_or_path, what="make")
     return NavEnv(
         world,
         camera=camera,
@@ -606,5 +614,59 @@ def make(
         physics_hz=physics_hz,
         sensor=sensor,
         time_limit_s=time_limit_s,
+        renderer=renderer,
+    )
+
+
+def _world(world_or_path: object, *, what: str) -> World:
+    if isinstance(world_or_path, World):
+        return world_or_path
+    if isinstance(world_or_path, str | os.PathLike):
+        return load_world(world_or_path)
+    msg = (
+        f"{what}: expected a bundled world id, a path to a world file or a World, "
+        f"got {type(world_or_path).__name__}"
+    )
+    raise WorldError(msg)
+
+
+def render_options(sensor: SensorConfig | SensorEffects | None, **options: Any) -> RenderOptions:
+    """Renderer options with the sensor's shading (`RenderOptions(**options)` otherwise).
+
+    Args:
+        sensor: The sensor section or effects whose ``shading`` and ``shading_falloff_m`` the
+            renderer applies; None = none.
+        **options: Other `RenderOptions` fields, e.g. ``mip_filter``.
+    """
+    effects = resolve_sensor(sensor)
+    return RenderOptions(
+        shading=effects.shading, shading_falloff_m=effects.shading_falloff_m, **options
+    )
+
+
+def make_from_config(world_or_path: str | os.PathLike[str] | World, config: RunConfig) -> NavEnv:
+    """The environment of a run: its ``camera``, ``robot``, ``sim`` and ``sensor`` sections.
+
+    What ``taunav run``, the suite and the sweeps drive: the renderer with ``sim.mip_filter``
+    and the sensor's shading, the sensor effects of ``sensor`` (profile and overrides), the
+    camera's lens (``camera.k1``, ``camera.k2``), ``sim.physics_hz`` and ``sim.time_limit_s``
+    (0 = the world's).
+
+    Raises:
+        WorldError: If the world cannot be loaded.
+        ConfigError: If an option is out of range.
+    """
+    world = _world(world_or_path, what="make_from_config")
+    sensor = config.sensor.resolve()
+    renderer = Renderer(
+        world, config.camera, options=render_options(sensor, mip_filter=config.sim.mip_filter)
+    )
+    return NavEnv(
+        world,
+        camera=config.camera,
+        robot=config.robot,
+        physics_hz=config.sim.physics_hz,
+        sensor=sensor,
+        time_limit_s=config.sim.time_limit_s or None,
         renderer=renderer,
     )

@@ -6,6 +6,13 @@ column ray cast), rays through arbitrary sub-pixel positions (:func:`cast_rays`)
 geometric time-to-transit of eq. 3.2 (:func:`geometric_tau_s`). Depth is along the optical axis,
 so a pixel's tau_g is ``depth_m / speed_mps``. Surface ids: walls, boxes, then pillars from 0 in
 file order; :data:`SKY_ID`, :data:`FLOOR_ID` and :data:`CEILING_ID` are negative.
+
+Pixel coordinates are always those of the frame the camera delivers. With lens distortion
+(``camera.k1``, ``camera.k2``) a pixel's ray is that of its undistorted position
+(:func:`~taunav.sim.camera.undistort_pixels`): the per-pixel maps hold what each pixel of the
+distorted frame sees (cast exactly, pixel by pixel), and :func:`cast_rays` takes positions in
+the distorted frame, e.g. the raw tracked features. Depth and geometric tau belong to the world
+point, not to its image position, so they need no undistortion.
 """
 
 from __future__ import annotations
@@ -20,7 +27,7 @@ import numpy as np
 import numpy.typing as npt
 
 from taunav.errors import InputError
-from taunav.sim.camera import CameraConfig, points_array, pose_frame
+from taunav.sim.camera import CameraConfig, points_array, pose_frame, undistort_pixels
 from taunav.sim.raycast import Layer, ray_directions
 from taunav.sim.world import Pose2D
 
@@ -49,6 +56,9 @@ SKY_ID: Final = -1
 FLOOR_ID: Final = -2
 #: Surface id of the ceiling.
 CEILING_ID: Final = -3
+
+#: Rays cast at once when a distorted camera's per-pixel maps are made.
+_CAST_CHUNK_RAYS: Final = 32768
 
 
 class SurfaceKind(Enum):
@@ -127,7 +137,29 @@ class GroundTruth:
     _layers: tuple[Layer, ...] = field(repr=False, compare=False)
 
     @cached_property
+    def _cast(self) -> RayHits:
+        """Every pixel's ray cast on its own (a distorted camera's maps), in read-only arrays."""
+        height, width = self.camera.height_px, self.camera.width_px
+        cols = np.broadcast_to(np.arange(width, dtype=np.float64)[None, :], (height, width))
+        rows = np.broadcast_to(np.arange(height, dtype=np.float64)[:, None], (height, width))
+        depth = np.empty((height, width))
+        ids = np.empty((height, width), dtype=np.intp)
+        points = np.empty((height, width, 3))
+        step = max(1, _CAST_CHUNK_RAYS // width)
+        for first in range(0, height, step):
+            end = min(height, first + step)
+            hits = self._renderer.ray_hits(self.pose, cols[first:end], rows[first:end])
+            depth[first:end] = hits.depth_m.reshape(end - first, width)
+            ids[first:end] = hits.surface_id.reshape(end - first, width)
+            points[first:end] = hits.points_m.reshape(end - first, width, 3)
+        for array in (depth, ids, points):
+            array.setflags(write=False)
+        return RayHits(depth_m=depth, surface_id=ids, points_m=points)
+
+    @cached_property
     def _maps(self) -> tuple[FloatArray, IndexArray]:
+        if self.camera.has_distortion:
+            return self._cast.depth_m, self._cast.surface_id
         renderer = self._renderer
         rows = renderer.row_index
         shape = (self.camera.height_px, self.camera.width_px)
@@ -154,6 +186,8 @@ class GroundTruth:
     @cached_property
     def points_m(self) -> FloatArray:
         """Shape (H, W, 3), world point (x, y, z) behind each pixel centre, metres; NaN for sky."""
+        if self.camera.has_distortion:
+            return self._cast.points_m
         renderer = self._renderer
         origin, forward, left = pose_frame(self.pose)
         depth = np.where(np.isfinite(self.depth_m), self.depth_m, np.nan)
@@ -237,14 +271,16 @@ def cast_rays(
         scene: The world's vertical surfaces (:func:`taunav.sim.raycast.compile_scene`).
         camera: The camera.
         pose: Robot pose.
-        x_px: Shape (N,) or scalar, image columns.
+        x_px: Shape (N,) or scalar, image columns (of the distorted frame if the camera has
+            distortion).
         y_px: Same shape, image rows.
 
     Returns:
         The nearest surface each ray meets.
 
     Raises:
-        InputError: If the coordinates are not finite or their shapes differ.
+        InputError: If the coordinates are not finite or their shapes differ, or a position
+            lies beyond what a distorted camera's lens images.
     """
     cols = np.asarray(x_px, dtype=np.float64).reshape(-1)
     rows = np.asarray(y_px, dtype=np.float64).reshape(-1)
@@ -253,6 +289,11 @@ def cast_rays(
         got = f"{np.shape(x_px)} and {np.shape(y_px)}"
         msg = f"ray_hits: expected finite x_px, y_px of one shape, got {got}"
         raise InputError(msg)
+    if camera.has_distortion:
+        cols, rows = undistort_pixels(camera, cols, rows)
+        if not (np.all(np.isfinite(cols)) and np.all(np.isfinite(rows))):
+            msg = "ray_hits: a position lies beyond the field the camera's lens images"
+            raise InputError(msg)
     mount = camera.mount_height_m
     slope_up = (camera.cy_px - rows) / camera.fy_px
     origin, _, _ = pose_frame(pose)

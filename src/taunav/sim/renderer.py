@@ -7,6 +7,21 @@ each sampled from a texture atlas at the mip (ripmap) levels its texel footprint
 moving textures do not alias into spurious flow; surface edges are blended by their exact
 coverage. Floor and ceiling are :mod:`taunav.sim.planes`; the exact geometry behind a frame is
 :mod:`taunav.sim.ground_truth`.
+
+Two effects of a real camera belong here, where the geometry is known (``sensor.shading`` and
+the lens of ``camera.k1``, ``camera.k2``; docs/sensor.md), both off by default, and then the
+frames are the same bit for bit as without them:
+
+- Shading (:attr:`RenderOptions.shading`): the gray levels of textures are reflectances, lit by
+  a light at the camera with a share ``s`` and by an even ambient light with the rest, so a
+  surface's radiance is scaled by ``(1 - s) + s cos(i) / (1 + d / d0)``, ``i`` the angle between
+  the ray and the surface normal, ``d`` the distance and ``d0`` the falloff distance (no falloff
+  when 0). Walls, boxes and pillars take the incidence and distance of their column's
+  horizontal ray (a vertical surface's shading is constant up a column, as under a vertical
+  strip light), floor and ceiling those of each pixel's ray. The gain is applied as uint8
+  fixed point (steps of 1/255).
+- Lens distortion: the ideal pinhole image of a canvas wide enough for the lens is rendered and
+  remapped to the distorted frame (:class:`~taunav.sim.camera.Lens`).
 """
 
 from __future__ import annotations
@@ -19,7 +34,9 @@ import numpy as np
 import numpy.typing as npt
 
 from taunav.config.run import MipFilter
+from taunav.config.sensor import check_shading
 from taunav.errors import ConfigError, InputError
+from taunav.sim.camera import Lens
 from taunav.sim.ground_truth import (
     CEILING_ID,
     FLOOR_ID,
@@ -29,7 +46,7 @@ from taunav.sim.ground_truth import (
     background_truth,
     cast_rays,
 )
-from taunav.sim.planes import DEFAULT_FLOOR, background_image, build_plane, draw_plane
+from taunav.sim.planes import DEFAULT_FLOOR, Plane, background_image, build_plane, draw_plane
 from taunav.sim.raycast import Layer, compile_scene, ray_directions, u_footprint_m, visible_layers
 from taunav.sim.texture import TextureAtlas, surface_texels, texture_rng
 
@@ -67,6 +84,10 @@ class RenderOptions:
             silhouettes) by their coverage, so edges move smoothly, not in whole-pixel steps.
         max_layers: Most surfaces seen one above the other in a column (a wall over a box).
         texels_per_cell: Texel resolution of bernoulli and checker cells.
+        shading: Share of the light carried at the camera, in [0, 1] (``sensor.shading``; see
+            the module docstring); 0 = flat.
+        shading_falloff_m: Distance at which that light halves, metres
+            (``sensor.shading_falloff_m``); 0 = no falloff.
     """
 
     sky_gray: int = 200
@@ -74,6 +95,8 @@ class RenderOptions:
     edge_antialiasing: bool = True
     max_layers: int = 6
     texels_per_cell: int = 16
+    shading: float = 0.0
+    shading_falloff_m: float = 0.0
 
     def __post_init__(self) -> None:
         gray: object = self.sky_gray
@@ -93,6 +116,17 @@ class RenderOptions:
         if isinstance(per_cell, bool) or not isinstance(per_cell, int) or not 2 <= per_cell <= 64:
             msg = f"render.texels_per_cell: expected an integer in [2, 64], got {per_cell!r}"
             raise ConfigError(msg)
+        shading, falloff = check_shading(self.shading, self.shading_falloff_m)
+        object.__setattr__(self, "shading", shading)
+        object.__setattr__(self, "shading_falloff_m", falloff)
+
+    def shading_gain(self, cos_incidence: FloatArray, distance_m: FloatArray) -> FloatArray:
+        """Radiance gain (1 - s) + s cos(i) / (1 + d / d0) of surfaces seen at ``distance_m``."""
+        s, falloff = self.shading, self.shading_falloff_m
+        direct = np.abs(cos_incidence)
+        if falloff > 0.0:
+            direct = direct / (1.0 + distance_m / falloff)
+        return np.asarray((1.0 - s) + s * direct, dtype=np.float64)
 
 
 @dataclass(frozen=True)
@@ -134,8 +168,20 @@ class Renderer:
 
         self._cv2 = cv2
         self.world = world
+        #: The camera whose frames :meth:`render` returns (distorted if it has k1, k2).
         self.camera = camera
         self.options = RenderOptions() if options is None else options
+        #: The lens of a distorted camera (None without distortion): the renderer draws the
+        #: ideal pinhole image of ``lens.canvas`` and remaps it to the frame.
+        self.lens: Lens | None = Lens.of(camera) if camera.has_distortion else None
+        if self.lens is not None:
+            # Fixed-point maps: remap's fast path (1/32 px steps, finer than the noise floor).
+            self._lens_maps = cv2.convertMaps(
+                self.lens.map_x, self.lens.map_y, cv2.CV_16SC2, nninterpolation=False
+            )
+        view = camera if self.lens is None else self.lens.canvas
+        self._view = view
+        camera = view
         self._scene, layouts, names = compile_scene(world)
         #: Name of each surface id >= 0, e.g. "walls[0]".
         self.surface_names: tuple[str, ...] = names
@@ -183,17 +229,47 @@ class Renderer:
             if world.ceiling
             else None
         )
-        self._background = background_image(
+        background = background_image(
             camera, self._floor, self._ceiling, sky_gray=self.options.sky_gray
         )
+        # Per-pixel uint8 gains (x 1/255) of floor and ceiling rows when shading.
+        self._plane_gains: list[tuple[slice, UInt8Image]] = []
+        if self.options.shading > 0.0:
+            background = background.copy()
+            planes = [(self._floor, camera.mount_height_m)]
+            if world.ceiling is not None and self._ceiling is not None:
+                planes.append((self._ceiling, world.ceiling.height_m - camera.mount_height_m))
+            for plane, rise_m in planes:
+                gain = self._plane_gain(plane, rise_m)
+                rows = background[plane.rows]
+                cv2.multiply(rows, gain, dst=rows, scale=1.0 / 255.0)
+                if not plane.uniform:
+                    self._plane_gains.append((plane.rows, gain))
+            background.setflags(write=False)
+        self._background = background
         ceiling_m = self._scene.ceiling_m if self._ceiling is not None else None
         self.background_depth_m, self.background_id = background_truth(camera, ceiling_m)
+
+    def _plane_gain(self, plane: Plane, rise_m: float) -> UInt8Image:
+        """Shading of a floor or ceiling's rows: uint8 gains, 255 = 1."""
+        forward = plane.forward_m.astype(np.float64)
+        left = plane.left_m.astype(np.float64)
+        distance = np.sqrt(forward**2 + left**2 + rise_m**2)
+        gain = self.options.shading_gain(abs(rise_m) / distance, distance)
+        return np.ascontiguousarray(np.rint(255.0 * gain).clip(0, 255).astype(np.uint8))
+
+    def _column_gain(self, dirs: FloatArray, normal: FloatArray, depth: FloatArray) -> UInt8Image:
+        """Shading of a vertical surface per column: uint8 gains (255 = 1), shape (W,)."""
+        length = np.sqrt(1.0 + self.slopes**2)  # |f + a l| of each column's plan ray
+        cos_incidence = np.abs(dirs[:, 0] * normal[:, 0] + dirs[:, 1] * normal[:, 1]) / length
+        gain = self.options.shading_gain(cos_incidence, depth * length)
+        return np.rint(255.0 * gain).clip(0, 255).astype(np.uint8)
 
     # ------------------------------------------------------------------- walls
 
     def _layers(self, pose: Pose2D) -> tuple[FloatArray, FloatArray, list[Layer]]:
         """Ray origin, column ray directions and the visible layers of every column."""
-        camera = self.camera
+        camera = self._view
         origin = np.array([pose.x_m, pose.y_m])
         dirs = ray_directions(self.slopes, pose.theta_rad)
         depth = self._scene.depths(origin, dirs)
@@ -225,9 +301,9 @@ class Renderer:
 
     def _fetches(
         self, pose: Pose2D, origin: FloatArray, dirs: FloatArray, layer: Layer
-    ) -> list[_Fetch]:
-        """Texture fetches of a layer: mip levels from each column's texel footprint."""
-        camera = self.camera
+    ) -> tuple[list[_Fetch], FloatArray]:
+        """Texture fetches of a layer (mip levels from each column's texel footprint), normals."""
+        camera = self._view
         atlas = self._atlas
         valid = layer.valid
         depth = layer.safe_depth_m
@@ -270,7 +346,7 @@ class Renderer:
                         weight.astype(np.float32),
                     )
                 )
-        return fetches
+        return fetches, normal
 
     def _scratch(
         self, name: str, dtype: type[np.generic], rows: int, cols: int | None = None
@@ -284,10 +360,10 @@ class Renderer:
         """
         buffer = self._buffers.get(name)
         if buffer is None:
-            size = self.camera.height_px * self.camera.width_px
+            size = self._view.height_px * self._view.width_px
             buffer = np.empty(size, dtype=dtype)
             self._buffers[name] = buffer
-        width = self.camera.width_px if cols is None else cols
+        width = self._view.width_px if cols is None else cols
         return buffer[: rows * width].reshape(rows, width)
 
     def _chunks(
@@ -303,7 +379,7 @@ class Renderer:
         starts = self._tile_starts
         lows = np.minimum.reduceat(need_low, starts).tolist()
         highs = np.maximum.reduceat(need_high, starts).tolist()
-        bounds = [*starts.tolist(), self.camera.width_px]
+        bounds = [*starts.tolist(), self._view.width_px]
         chunks: list[tuple[int, int, int, int]] = []
         col0, low, high = 0, lows[0], highs[0]
         for index in range(1, len(lows)):
@@ -321,7 +397,7 @@ class Renderer:
                 continue
             chunks.append((col0, tile0, low, high))
             col0, low, high = tile0, tile_low, tile_high
-        chunks.append((col0, self.camera.width_px, low, high))
+        chunks.append((col0, self._view.width_px, low, high))
         return [chunk for chunk in chunks if chunk[3] > chunk[2]]
 
     def _sample(
@@ -339,7 +415,7 @@ class Renderer:
             A scratch array (valid until the next call), shape (end - first, W).
         """
         cv2 = self._cv2
-        width = self.camera.width_px
+        width = self._view.width_px
         image: UInt8Image = self._scratch("image", np.uint8, end - first)
         total = np.zeros(width, dtype=np.float32)
         share = total
@@ -408,7 +484,13 @@ class Renderer:
         need_low = top_row_all.clip(first, end).astype(np.intp)
         need_high = (bottom_row_all + 1.0).clip(first, end).astype(np.intp)
         chunks = self._chunks(need_low, need_high)
-        image = self._sample(self._fetches(pose, origin, dirs, layer), first, end, chunks)
+        fetches, normal = self._fetches(pose, origin, dirs, layer)
+        image = self._sample(fetches, first, end, chunks)
+        if self.options.shading > 0.0:
+            gains = self._scratch("gain", np.uint8, end - first)
+            gains[:] = self._column_gain(dirs, normal, layer.safe_depth_m)
+            cv2 = self._cv2
+            cv2.multiply(image, gains, dst=image, scale=1.0 / 255.0)
         band = out[first:end]
         # Row r is covered where top <= r <= bottom, i.e. ceil(top) <= r <= floor(bottom): in
         # int16 (sizes are at most 16384) the two comparisons are a quarter of the float64 work.
@@ -461,7 +543,7 @@ class Renderer:
         edges = np.flatnonzero(key[1:] != key[:-1])
         if edges.size == 0:
             return
-        camera = self.camera
+        camera = self._view
         origin = np.array([pose.x_m, pose.y_m])
         ways = _EDGE_SEARCH_WAYS
         n_rays = edges.size * (ways - 1)
@@ -503,12 +585,23 @@ class Renderer:
         for plane in (self._floor, self._ceiling):
             if plane is not None and not plane.uniform:
                 draw_plane(out, plane, pose, cv2=self._cv2)
+        for rows, gain in self._plane_gains:
+            target = out[rows]
+            self._cv2.multiply(target, gain, dst=target, scale=1.0 / 255.0)
         origin, dirs, layers = self._layers(pose)
         for layer in reversed(layers):  # painter's order: farthest first
             self._draw_layer(out, pose, origin, dirs, layer)
         if layers and self.options.edge_antialiasing:
             self._draw_silhouettes(out, pose, layers[0])
-        return out
+        if self.lens is None:
+            return out
+        map_xy, map_fraction = self._lens_maps
+        frame: UInt8Image = np.empty((self.camera.height_px, self.camera.width_px), np.uint8)
+        cv2 = self._cv2
+        cv2.remap(
+            out, map_xy, map_fraction, cv2.INTER_LINEAR, dst=frame, borderMode=cv2.BORDER_REPLICATE
+        )
+        return frame
 
     def ground_truth(self, pose: Pose2D) -> GroundTruth:
         """Depth, surface ids and world points of the frame at ``pose`` (per-pixel maps lazy)."""
