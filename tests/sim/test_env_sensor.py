@@ -82,6 +82,10 @@ def test_a_renderer_that_shades_otherwise_is_refused() -> None:
         make(world, camera=camera, sensor=indoor, renderer=flat)
     shaded = Renderer(world, camera, options=render_options(indoor))
     make(world, camera=camera, sensor=indoor, renderer=shaded)
+    config = run_config({**SMALL, "sensor.profile": "indoor"})
+    with pytest.raises(ConfigError, match=re.escape("render_options(sensor)")):
+        make_from_config(world, config, renderer=flat)
+    assert make_from_config(world, config, renderer=shaded).renderer is shaded
     # The environment's own renderer shades as the sensor says.
     own = make(world, camera=camera, sensor=indoor).renderer
     assert isinstance(own, Renderer)

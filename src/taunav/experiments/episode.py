@@ -26,8 +26,9 @@ from taunav.io.atomic import write_text_atomic
 from taunav.io.video import VideoWriter
 from taunav.perception.draw import annotate_frame
 from taunav.pipeline import Pipeline
-from taunav.sim.env import make
-from taunav.sim.renderer import Renderer, RenderOptions
+from taunav.sim.camera import camera_intrinsics
+from taunav.sim.env import make_from_config, render_options
+from taunav.sim.renderer import Renderer
 from taunav.sim.world import World, load_world
 from taunav.types import REGION_NAMES, RoiTaus
 from taunav.viewer.observer import ObservedFrame
@@ -131,12 +132,13 @@ def run_episode(
     """
     cfg = RunConfig() if config is None else config
     world_obj = world if isinstance(world, World) else load_world(world)
-    renderer = Renderer(world_obj, cfg.camera, options=RenderOptions(mip_filter=cfg.sim.mip_filter))
-    env = make(
-        world_obj, camera=cfg.camera, robot=cfg.robot, physics_hz=cfg.sim.physics_hz,
-        time_limit_s=cfg.sim.time_limit_s or None, renderer=renderer,
-    )  # fmt: skip
-    pipeline = Pipeline(cfg.pipeline())
+    options = render_options(cfg.sensor, mip_filter=cfg.sim.mip_filter)
+    renderer = Renderer(world_obj, cfg.camera, options=options)
+    env = make_from_config(world_obj, cfg, renderer=renderer)
+    # A distorted camera's pipeline knows its calibration and undistorts, like a real robot's.
+    distorted = cfg.camera.has_distortion
+    intrinsics = camera_intrinsics(cfg.camera) if distorted else None
+    pipeline = Pipeline(cfg.pipeline(undistort=distorted), intrinsics=intrinsics)
     layout = pipeline.layout
     out = None if out_dir is None else Path(out_dir)
     record = EpisodeRecord()

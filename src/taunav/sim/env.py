@@ -644,7 +644,12 @@ def render_options(sensor: SensorConfig | SensorEffects | None, **options: Any) 
     )
 
 
-def make_from_config(world_or_path: str | os.PathLike[str] | World, config: RunConfig) -> NavEnv:
+def make_from_config(
+    world_or_path: str | os.PathLike[str] | World,
+    config: RunConfig,
+    *,
+    renderer: FrameRenderer | None = None,
+) -> NavEnv:
     """The environment of a run: its ``camera``, ``robot``, ``sim`` and ``sensor`` sections.
 
     What ``taunav run``, the suite and the sweeps drive: the renderer with ``sim.mip_filter``
@@ -652,15 +657,21 @@ def make_from_config(world_or_path: str | os.PathLike[str] | World, config: RunC
     camera's lens (``camera.k1``, ``camera.k2``), ``sim.physics_hz`` and ``sim.time_limit_s``
     (0 = the world's).
 
+    Args:
+        world_or_path: A bundled world id, a world file or a World.
+        config: The run's configuration.
+        renderer: The renderer to use instead of the one described above; a `Renderer` must
+            shade as ``sensor`` says (`render_options(config.sensor, mip_filter=...)`).
+
     Raises:
         WorldError: If the world cannot be loaded.
         ConfigError: If an option is out of range.
     """
     world = _world(world_or_path, what="make_from_config")
     sensor = config.sensor.resolve()
-    renderer = Renderer(
-        world, config.camera, options=render_options(sensor, mip_filter=config.sim.mip_filter)
-    )
+    if renderer is None:
+        options = render_options(sensor, mip_filter=config.sim.mip_filter)
+        renderer = Renderer(world, config.camera, options=options)
     return NavEnv(
         world,
         camera=config.camera,
