@@ -163,6 +163,7 @@ def rollout(env: TaunavEnv, policy: TauPolicy | ClonedPolicy, *, seed: int) -> R
         frames=len(t_s),
         wall_time_s=time.perf_counter() - wall_start,
         goal_xy_m=None if goal is None else (goal.x_m, goal.y_m),
+        goal_radius_m=0.0 if goal is None else goal.radius_m,
     )
     return Rollout(metrics, features, commands)
 

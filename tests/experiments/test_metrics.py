@@ -125,8 +125,11 @@ def test_spl_pins() -> None:
     assert _metrics(collided=True).spl == 0.0
     assert _metrics(goal_xy_m=None).spl is None
     assert _metrics(centreline_m=None).spl is None
-    # a path shorter than the centreline (the goal disc is entered early) is capped at 1
+    # a path shorter than the centreline is capped at 1
     assert _metrics(goal_xy_m=(0.0, 50.0)).spl == 1.0
+    # the shortest successful path ends on the goal disc's edge: L = 9 - 1 = 8 m, still
+    # shorter than the path travelled, so SPL = 8 / _PATH_M
+    assert _metrics(goal_radius_m=1.0).spl == pytest.approx(8.0 / _PATH_M)
 
 
 def test_outcomes() -> None:

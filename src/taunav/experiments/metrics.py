@@ -211,8 +211,8 @@ class EpisodeMetrics:
             (:func:`episode_outcome`).
         blocked: ``outcome == "blocked"``: the robot stopped for good.
         spl: Success weighted by path length (:func:`spl`): the centreline's length from the
-            start's to the goal's nearest point on it, over the larger of that and the path
-            travelled; None without a centreline or a goal.
+            start's nearest point on it to the goal disc's edge, over the larger of that and
+            the path travelled; None without a centreline or a goal.
         time_s: Simulated duration.
         path_length_m: Distance travelled.
         min_clearance_m: Smallest distance of the footprint to any surface.
@@ -271,6 +271,7 @@ class EpisodeMetrics:
         frames: int,
         wall_time_s: float,
         goal_xy_m: tuple[float, float] | None = None,
+        goal_radius_m: float = 0.0,
         blocked: bool = False,
     ) -> EpisodeMetrics:
         """Compute the metrics of one episode from its per-frame samples.
@@ -289,6 +290,8 @@ class EpisodeMetrics:
             frames: Camera frames processed.
             wall_time_s: Wall-clock duration.
             goal_xy_m: The goal's centre, for ``spl``; None = no goal.
+            goal_radius_m: The goal disc's radius: the shortest successful path ends on its
+                edge, this much short of the centre along the centreline.
             blocked: The controller declared the way blocked (see :func:`episode_outcome`).
         """
         travelled = path_length_m(xy_m)
@@ -309,7 +312,9 @@ class EpisodeMetrics:
         spl_value: float | None = None
         if centreline_m is not None and goal_xy_m is not None and len(xy_m) > 0:
             ends = arc_position_m(np.array([xy_m[0], goal_xy_m]), centreline_m)
-            shortest = abs(float(ends[1] - ends[0]))
+            # The episode succeeds on entering the goal disc: the shortest successful path is
+            # the centreline up to the disc's edge (else every wobbly path would score 1).
+            shortest = max(abs(float(ends[1] - ends[0])) - max(goal_radius_m, 0.0), 0.0)
             spl_value = spl(success=success, shortest_m=shortest, travelled_m=travelled_m)
         return cls(
             world=world,
