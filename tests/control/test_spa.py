@@ -16,6 +16,7 @@ from taunav.config.control import (
     ControllerConfig,
     LawsConfig,
     ObstacleConfig,
+    RecoveryConfig,
     SafetyConfig,
     SingleWallSetpoint,
     SpaConfig,
@@ -36,6 +37,10 @@ HZ = 60.0
 CORRIDOR = RoiTaus(far_left=0.75, left=1.5, centre=NAN, right=0.5, far_right=0.25)
 CORRIDOR_YAW = 0.2
 OBSTACLE = RoiTaus(far_left=2.0, left=3.0, centre=1.5, right=3.2, far_right=2.1)
+# The normal cycle alone: a stop holds, every centre reading counts (scripted taus need not
+# follow the distance driven). The recovery and the plausibility test: tests/control/
+# test_recovery.py.
+LEGACY = ControllerConfig(recovery=RecoveryConfig(enabled=False, confirm_count=1))
 
 
 class FakePool:
@@ -185,7 +190,7 @@ def test_continuous_mode_perceives_every_frame_on_a_sliding_window() -> None:
 
 
 def test_lost_perception_stops_within_the_timeout() -> None:
-    ctrl, _ = make(RoiTaus.missing())
+    ctrl, _ = make(RoiTaus.missing(), LEGACY)
     timeout_s = ctrl.config.safety.lost_timeout_s
     times = stamps(200)
     out = drive(ctrl, times, fields=False)
@@ -205,7 +210,7 @@ def test_lost_after_good_perception_stops_and_recovers() -> None:
     def script(call: int) -> RoiTaus:
         return CORRIDOR if call in good_calls else RoiTaus.missing()
 
-    ctrl, _ = make(script)
+    ctrl, _ = make(script, LEGACY)
     times = stamps(39 * 7)
     out = drive(ctrl, times)
     last_good_s = times[24]  # first perceive
@@ -317,7 +322,7 @@ def test_obstacle_manoeuvre_interleaved_with_sensing() -> None:
     obstacle = ObstacleConfig(
         offset_yaw_rate_radps=0.8, offset_heading_rad=0.35, hold_offset=False, offset_lateral_m=0.0
     )
-    ctrl, _ = make(obstacle_script, ControllerConfig(obstacle=obstacle))
+    ctrl, _ = make(obstacle_script, replace(LEGACY, obstacle=obstacle))
     out = drive(ctrl, stamps(39 * 9))
     perceived = [o for o in out if o.perceived]
     assert perceived[0].mode is Scene.CORRIDOR
@@ -343,7 +348,7 @@ def test_held_obstacle_offset_lengthens_one_act_phase() -> None:
     obstacle = ObstacleConfig(
         offset_yaw_rate_radps=1.0, offset_heading_rad=0.6, hold_offset=True, offset_lateral_m=0.0
     )
-    ctrl, _ = make(obstacle_script, ControllerConfig(obstacle=obstacle))
+    ctrl, _ = make(obstacle_script, replace(LEGACY, obstacle=obstacle))
     out = drive(ctrl, stamps(39 * 4))
     # The offset chosen at perceive 1 is held 0.6 rad / 1 rad/s = 0.6 s = 36 frames; the
     # other act phases last beta = 15 frames.
@@ -366,7 +371,7 @@ def test_obstacle_s_curve_ends_parallel_and_offset_by_the_lateral_target() -> No
     # still "ahead" all along (it is ignored until PASS). Integrate the commands as the robot
     # would (unicycle, exact per frame): the S-curve must end at heading 0 and about
     # offset_lateral_m = 0.75 m towards the side with more room.
-    ctrl, _ = make(lambda call: CORRIDOR if call == 0 else OBSTACLE)
+    ctrl, _ = make(lambda call: CORRIDOR if call == 0 else OBSTACLE, LEGACY)
     times = stamps(39 * 12)
     out = drive(ctrl, times)
     heading = lateral = 0.0  # relative to the pose at the detection (the first OFFSET)
@@ -395,7 +400,7 @@ def test_obstacle_s_curve_ends_parallel_and_offset_by_the_lateral_target() -> No
 
 
 def test_unresolved_obstacle_stops() -> None:
-    ctrl, _ = make(OBSTACLE)
+    ctrl, _ = make(OBSTACLE, LEGACY)
     out = drive(ctrl, stamps(39 * 25))
     assert out[-1].stopped
     assert tuple(out[-1].command) == (0.0, 0.0)

@@ -314,8 +314,9 @@ class SafetyConfig:
     Attributes:
         lost_timeout_s: Seconds since the last perceive step that saw a usable scene (not
             ``lost``) after which, once a later perceive step has failed (or, in continuous
-            mode, a frame came without flow), the command is zero speed, > 0. Perception
-            that keeps succeeding never stops the robot, however long a cycle is.
+            mode, a frame came without flow), the command is zero speed and the recovery
+            takes over (``recovery.*``), > 0. Perception that keeps succeeding never stops the
+            robot, however long a cycle is.
         clock_reset_s: A stamp this many seconds or more before the previous one is a clock
             restart (replay loop, simulator reset): the controller resets and starts over.
             Smaller backward steps and repeated stamps are ignored. Seconds, > 0.
@@ -361,8 +362,9 @@ class ObstacleConfig:
         k_offset: SINGLE_WALL offset gain, rad/s per s, >= 0.
         pass_s: Length of the pass state, seconds, >= 0.
         max_attempts: Offsets tried for one obstacle before stopping, integer >= 1.
-        emergency_centre_tau_s: Obstacle with a centre tau at or below this: stop (latched
-            until reset), seconds, >= 0.
+        emergency_centre_tau_s: Obstacle with a centre tau at or below this: stop, and the
+            recovery takes over (``recovery.*``; latched until reset when it is off); the
+            robot never creeps towards a surface this close, seconds, >= 0.
         default_side: Side to offset to when the side taus do not tell which has more room.
     """
 
@@ -401,10 +403,10 @@ class RecoveryConfig:
     """Leaving a stop, telling noise from an object ahead, and declaring the way blocked.
 
     A robot that stands still sees no flow, so a stop must never be final
-    (:mod:`taunav.control.recovery` has the state machine and its worst-case time): after
-    ``wait_s`` the robot creeps forward sensing, backs off and turns in place, at most
-    ``max_attempts`` times, then declares the way blocked. Every distance is dead-reckoned
-    from the commands held.
+    (:mod:`taunav.control.recovery` has the state machine and its worst-case time, docs/control.md
+    the whole story): after ``wait_s`` the robot creeps forward sensing, backs off and turns
+    in place, at most ``max_attempts`` times, then declares the way blocked. Every distance is
+    dead-reckoned from the commands held.
 
     The centre region's tau must also pass a plausibility test before it counts as something
     close ahead (an obstacle scene, its emergency stop, a stop ahead): a real surface
@@ -424,23 +426,34 @@ class RecoveryConfig:
         back_off_m: Reverse distance per attempt, metres, in [0, 1]: there is no rear camera,
             so the robot reverses blind, never farther than this.
         turn_rad: Turn in place per attempt, radians, in (0, pi], towards the side that last
-            looked freer (else the side of the previous turn).
+            looked freer (else the side of the previous turn), never beyond a right angle
+            from the heading of the first stop: 0.785 (45 degrees) looks ahead, half left and
+            left (or right).
         turn_rate_radps: Yaw rate of the turn in place, rad/s, > 0.
         max_attempts: Recoveries (wait, creep, back off, turn) tried before the controller
-            declares the way blocked, integer >= 1. Attempts count until the robot has
-            driven ``progress_m`` in the normal cycle since the last one.
-        progress_m: Forward distance in the normal cycle after a recovery that proves it
-            worked: the attempt count starts again from zero, metres, > 0.
-        stop_centre_tau_s: A confirmed centre tau at or below this (scaled to the cruising
-            speed) in any scene but an obstacle is a surface across the path (a dead end):
-            stop and recover, seconds, >= 0. Also the distance, times the cruising speed,
-            within which the robot never creeps forward. The default 1.6 s is 0.8 m at
-            0.5 m/s, measured from the middle of the sense phase: the front (0.26 m ahead of
-            the camera) stays about 0.2 m clear after one more Sense-Perceive-Act cycle of
-            0.33 m. 0 = no stop ahead.
-        confirm_count: Consecutive consistent centre readings for the centre to count as a
-            surface close ahead, one more when the reading just before them was nearer,
-            integer >= 1 (1 = every reading counts but one that follows a nearer one).
+            declares the way blocked, integer >= 1. Attempts count from the first stop until
+            the robot has got ``progress_m`` past it.
+        progress_m: Displacement past the place of the first stop, along the heading the
+            robot had there (dead-reckoned), that proves a recovery worked: the attempt count
+            starts again from zero, metres, > 0. Driving back the way it came never counts.
+        stop_centre_tau_s: A surface across the path at or below this tau (scaled to the
+            cruising speed) outside an obstacle offset stops the robot (a dead end): a centre
+            tau confirmed by one more reading than ``confirm_count``, or both inner taus when
+            each is at most 1.25 times the far one beside it (a frontal wall reads about one
+            tau everywhere), seconds, >= 0 (0 = no stop ahead). A creep that sees such a
+            surface backs off. The default 1.6 s is 0.8 m at 0.5 m/s from the middle of the
+            sense phase: the front (0.26 m ahead of the camera) stays about 0.2 m clear after
+            one more Sense-Perceive-Act cycle of 0.33 m. (The robot never creeps when a
+            surface was within ``obstacle.emergency_centre_tau_s`` at the stop.)
+        clear_centre_tau_s: A creep hands back to the normal cycle only when no confirmed
+            centre tau (scaled to the cruising speed) is at or below this, seconds,
+            >= stop_centre_tau_s: at 3.5 s (1.75 m at 0.5 m/s), as far as the obstacle
+            scene looks, the normal cycle has room to act.
+        confirm_count: Centre readings (the latest and the ``track_memory`` before it) that
+            must agree with the distance driven for the centre to count as a surface close
+            ahead, integer >= 1 (1 = every reading counts: no plausibility test).
+        track_memory: Readings before the latest that the test compares it with, integer
+            in [1, 10] (2: one reading pulled off by noise does not hide a real surface).
         track_tolerance_s: Absolute tolerance of the consistency test, seconds of tau at the
             speed held while sensing (0.15 m at 0.5 m/s, 0.036 m while creeping), >= 0.
         track_tolerance_fraction: Relative tolerance of the consistency test, a fraction of
@@ -452,12 +465,14 @@ class RecoveryConfig:
     creep_speed_mps: float = 0.12
     creep_m: float = 0.3
     back_off_m: float = 0.3
-    turn_rad: float = 0.8
+    turn_rad: float = 0.785
     turn_rate_radps: float = 0.5
     max_attempts: int = 3
     progress_m: float = 1.0
     stop_centre_tau_s: float = 1.6
+    clear_centre_tau_s: float = 3.5
     confirm_count: int = 2
+    track_memory: int = 2
     track_tolerance_s: float = 0.3
     track_tolerance_fraction: float = 0.25
 
@@ -472,7 +487,10 @@ class RecoveryConfig:
         _check_int(self, "max_attempts", lo=1, hi=100)
         _check_float(self, "progress_m", lo=0.0, hi=100.0, lo_open=True)
         _check_float(self, "stop_centre_tau_s", lo=0.0, hi=1000.0)
+        _check_float(self, "clear_centre_tau_s", lo=0.0, hi=1000.0)
+        _check_order(self, "stop_centre_tau_s", "clear_centre_tau_s")
         _check_int(self, "confirm_count", lo=1, hi=100)
+        _check_int(self, "track_memory", lo=1, hi=10)
         _check_float(self, "track_tolerance_s", lo=0.0, hi=100.0)
         _check_float(self, "track_tolerance_fraction", lo=0.0, hi=10.0)
 

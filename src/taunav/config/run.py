@@ -17,6 +17,7 @@ from taunav.config.control import (
     ControllerConfig,
     LawsConfig,
     ObstacleConfig,
+    RecoveryConfig,
     SafetyConfig,
     SceneConfig,
     SpaConfig,
@@ -189,6 +190,7 @@ class RunConfig:
         scene: Scene classification thresholds.
         safety: Lost-perception handling.
         obstacle: Obstacle avoidance manoeuvre.
+        recovery: Leaving a stop (creep, back off, turn), phantom centre taus, blocked.
     """
 
     camera: CameraConfig = field(default_factory=CameraConfig)
@@ -203,6 +205,7 @@ class RunConfig:
     scene: SceneConfig = field(default_factory=SceneConfig)
     safety: SafetyConfig = field(default_factory=SafetyConfig)
     obstacle: ObstacleConfig = field(default_factory=ObstacleConfig)
+    recovery: RecoveryConfig = field(default_factory=RecoveryConfig)
 
     def controller(self) -> ControllerConfig:
         """The controller's part of the configuration."""
@@ -212,6 +215,7 @@ class RunConfig:
             scene=self.scene,
             safety=self.safety,
             obstacle=self.obstacle,
+            recovery=self.recovery,
         )
 
     def pipeline(self, *, undistort: bool = False) -> PipelineConfig:

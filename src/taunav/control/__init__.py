@@ -6,6 +6,9 @@ Pure code: region taus in, velocity commands out, on an explicit clock (thesis c
   (eqs. 7.3, 7.6), the turn form (ch. 8.2), saturation.
 - :mod:`taunav.control.scene`: corridor / turn / single wall / obstacle / lost, with hysteresis.
 - :mod:`taunav.control.obstacle`: the obstacle-ahead manoeuvre (ch. 8.4, fig. 8.16).
+- :mod:`taunav.control.centre`: is the centre tau a surface ahead or sensor noise?
+- :mod:`taunav.control.recovery`: leaving a stop (wait, creep, back off, turn) or declaring
+  the way blocked.
 - :mod:`taunav.control.spa`: Algorithm 1, and a continuous mode for comparison.
 - :mod:`taunav.config.control`: the configuration tree ``ControllerConfig``.
 """
@@ -17,12 +20,14 @@ from taunav.config.control import (
     LawsConfig,
     ObstacleConfig,
     ObstacleOffset,
+    RecoveryConfig,
     SafetyConfig,
     SceneConfig,
     SingleWallSetpoint,
     SpaConfig,
     at_speed,
 )
+from taunav.control.centre import CentreTrack, centre_confirmed, update_centre_track
 from taunav.control.laws import (
     BalancingForm,
     Side,
@@ -42,7 +47,17 @@ from taunav.control.obstacle import (
     ObstaclePhase,
     ObstacleState,
     choose_free_side,
+    roomier_side,
     step_obstacle,
+)
+from taunav.control.recovery import (
+    RecoveryDecision,
+    RecoveryPhase,
+    RecoveryState,
+    StopReason,
+    attempt_s,
+    step_recovery,
+    worst_case_s,
 )
 from taunav.control.scene import (
     Scene,
@@ -63,6 +78,7 @@ from taunav.control.spa import (
 
 __all__ = [
     "BalancingForm",
+    "CentreTrack",
     "ControlOutput",
     "ControllerConfig",
     "LawsConfig",
@@ -74,6 +90,10 @@ __all__ = [
     "ObstacleState",
     "Phase",
     "PooledSample",
+    "RecoveryConfig",
+    "RecoveryDecision",
+    "RecoveryPhase",
+    "RecoveryState",
     "SafetyConfig",
     "Scene",
     "SceneConfig",
@@ -82,12 +102,16 @@ __all__ = [
     "SingleWallSetpoint",
     "SpaConfig",
     "SpaController",
+    "StopReason",
     "TauPool",
     "at_speed",
+    "attempt_s",
     "balancing_form",
+    "centre_confirmed",
     "choose_free_side",
     "choose_yaw_rate",
     "classify_scene",
+    "roomier_side",
     "saturate_speed",
     "saturate_yaw_rate",
     "scene_applicable",
@@ -97,7 +121,10 @@ __all__ = [
     "single_wall_region",
     "single_wall_right",
     "step_obstacle",
+    "step_recovery",
     "tau_balancing",
     "turn_balancing",
+    "update_centre_track",
     "update_scene",
+    "worst_case_s",
 ]

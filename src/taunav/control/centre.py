@@ -2,23 +2,24 @@
 
 A surface ahead of a robot that drives at a known speed comes nearer by the distance driven:
 read as a distance (tau times the speed held while sensing), the centre region's tau of
-perceive step k is that of step k-1 less the distance the controller commanded in between.
-Features found in sensor noise (a uniform far view: sky, a bare floor) are tracked as random
-motion, and their taus jump from one perceive step to the next. :class:`CentreTrack` counts the
-consecutive readings that each match the previous one; the controller lets the centre count as
-something close ahead (an obstacle scene, its emergency stop, a stop ahead) only once
-``recovery.confirm_count`` readings agree (:func:`centre_confirmed`). A reading of a thing
-approached from afar is confirmed long before it matters (the box of ``central-obstacle`` gives
-a consistent track from about 8 s of tau down, clean and with sensor noise); one that appears
-suddenly close ahead is confirmed ``confirm_count - 1`` perceive steps later.
+perceive step k is that of an earlier step less the distance the controller commanded in
+between. Features found in sensor noise (a uniform far view: sky, a bare floor) are tracked as
+random motion, and their taus jump from one perceive step to the next. :class:`CentreTrack`
+keeps the last ``recovery.track_memory`` readings carried along by the distance driven, and
+counts those that agree with the new one; the controller lets the centre count as something
+close ahead (an obstacle scene, its emergency stop, a stop ahead) only when
+``recovery.confirm_count`` readings agree (:func:`centre_confirmed`). Remembering more than the
+last reading keeps a real surface confirmed through one reading that noise pulled off; a
+thing that appears suddenly close ahead is confirmed one perceive step later.
 
-Match: ``|d_k - (d_{k-1} - s)| <= max(track_tolerance_s * v_k, track_tolerance_fraction *
-(d_{k-1} - s))`` with ``d`` the readings in metres, ``s`` the forward distance commanded
-between them and ``v_k`` the speed held while sensing reading k (the absolute tolerance is a
-time, so it shrinks with the speed as the distances do). A prediction at or below zero (the
-surface would have been reached), a turn of more than :data:`MAX_TRACK_TURN_RAD` in between
-(the centre looks elsewhere), a missing centre, or sensing while standing still restart the
-track. Pure: the state is a frozen dataclass passed in and returned.
+Agree: ``|d_k - (d_j - s_jk)| <= max(track_tolerance_s * v_k, track_tolerance_fraction *
+(d_j - s_jk))`` with ``d`` the readings in metres, ``s_jk`` the forward distance commanded
+between readings j and k, and ``v_k`` the speed held while sensing reading k (the absolute
+tolerance is a time, so it shrinks with the speed as the distances do); a prediction within
+the tolerance of zero (the surface would have been reached) never agrees. A turn of more than
+:data:`MAX_TRACK_TURN_RAD` between two perceive steps (the centre looks elsewhere) forgets the
+earlier readings; a missing centre, or a reading sensed standing still, is no reading. Pure:
+the state is a frozen dataclass passed in and returned.
 """
 
 from __future__ import annotations
@@ -48,25 +49,27 @@ MAX_TRACK_TURN_RAD: Final = 0.3
 
 @dataclass(frozen=True)
 class CentreTrack:
-    """Consecutive centre readings that agree with the distance driven.
+    """The latest centre readings, as distances carried along by the distance driven since.
 
     Attributes:
         distance_m: The latest centre reading as a distance, metres (tau times the speed held
-            while sensing); NaN when there is none.
-        count: Consecutive consistent readings ending with the latest, >= 0 (0 = none).
-        prior_m: The reading just before the track started, carried along by the distance
-            driven since, metres; NaN when that perceive step had no centre reading.
+            while sensing); NaN when that perceive step had none.
+        support: Readings that agree with the latest (itself included, so 1 when it stands
+            alone; 0 when there is no reading), >= 0.
+        recent_m: The readings before the latest, newest first, each carried along to the
+            latest perceive step (less the distance driven since it), metres; NaN = none.
     """
 
     distance_m: float = math.nan
-    count: int = 0
-    prior_m: float = math.nan
+    support: int = 0
+    recent_m: tuple[float, ...] = ()
 
     def __post_init__(self) -> None:
-        if isinstance(self.count, bool) or not isinstance(self.count, int) or self.count < 0:
-            msg = f"CentreTrack.count: expected an integer >= 0, got {self.count!r}"
+        value = self.support
+        if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+            msg = f"CentreTrack.support: expected an integer >= 0, got {value!r}"
             raise InputError(msg)
-        if self.count > 0 and not math.isfinite(self.distance_m):
+        if value > 0 and not math.isfinite(self.distance_m):
             msg = f"CentreTrack.distance_m: expected a finite distance, got {self.distance_m}"
             raise InputError(msg)
 
@@ -85,27 +88,32 @@ def update_centre_track(
     Args:
         track: The track after the previous perceive step (``CentreTrack()`` to start).
         tau_s: This perceive step's centre tau, seconds, as measured; NaN = missing.
-        speed_mps: Forward speed held while the reading was sensed, m/s.
+        speed_mps: Forward speed held while the reading was sensed, m/s; at 0 the reading
+            says nothing (standing still, only noise moves).
         travelled_m: Forward distance commanded since the previous perceive step, metres,
             signed (negative while reversing).
-        turned_rad: Heading change commanded since the previous perceive step, radians.
-        config: Tolerances.
+        turned_rad: Heading change commanded since the previous perceive step, radians; more
+            than :data:`MAX_TRACK_TURN_RAD` forgets the earlier readings.
+        config: ``track_memory`` and the tolerances.
 
     Returns:
-        The new track: count + 1 when the reading matches the previous one, else a track of
-        this reading alone (count 1), or the empty track when there is nothing to track.
+        The new track: this reading, how many of the remembered ones agree with it, and the
+        remembered ones carried along.
     """
+    previous = (track.distance_m, *track.recent_m)
+    if abs(turned_rad) > MAX_TRACK_TURN_RAD:
+        previous = ()
+    carried = tuple(r - float(travelled_m) for r in previous)[: config.track_memory]
     if math.isnan(tau_s) or not speed_mps > 0.0:
-        return CentreTrack()
+        return CentreTrack(recent_m=carried)
     distance_m = float(tau_s) * float(speed_mps)
-    predicted_m = track.distance_m - float(travelled_m)
-    if track.count == 0 or abs(turned_rad) > MAX_TRACK_TURN_RAD:
-        return CentreTrack(distance_m=distance_m, count=1)
-    tolerance_m = _tolerance_m(predicted_m, speed_mps, config)
-    if predicted_m > 0.0 and abs(distance_m - predicted_m) <= tolerance_m:
-        prior_m = track.prior_m - float(travelled_m)
-        return CentreTrack(distance_m=distance_m, count=track.count + 1, prior_m=prior_m)
-    return CentreTrack(distance_m=distance_m, count=1, prior_m=predicted_m)
+    agree = 0
+    for predicted_m in carried:
+        tolerance_m = _tolerance_m(predicted_m, speed_mps, config)
+        # A prediction within the tolerance of zero is a surface reached: no reading agrees.
+        if predicted_m > tolerance_m and abs(distance_m - predicted_m) <= tolerance_m:
+            agree += 1
+    return CentreTrack(distance_m=distance_m, support=1 + agree, recent_m=carried)
 
 
 def _tolerance_m(predicted_m: float, speed_mps: float, config: RecoveryConfig) -> float:
@@ -115,26 +123,17 @@ def _tolerance_m(predicted_m: float, speed_mps: float, config: RecoveryConfig) -
     )
 
 
-def centre_confirmed(track: CentreTrack, config: RecoveryConfig, *, speed_mps: float) -> bool:
+def centre_confirmed(track: CentreTrack, config: RecoveryConfig, *, extra: int = 0) -> bool:
     """Whether the latest centre reading counts as a surface ahead.
 
-    ``confirm_count`` consecutive consistent readings, and one more when the reading just
-    before them, carried along by the distance driven, was nearer than the track by more than
-    the tolerance: a surface does not recede, noise does (a reading farther than the track just
-    before it is the usual way an object shows up: at first the centre region sees it mixed
-    with the background beyond).
-
-    Args:
-        track: The track after the latest perceive step.
-        config: ``confirm_count`` and the tolerances.
-        speed_mps: Forward speed held while the latest reading was sensed, m/s.
+    At least ``confirm_count + extra`` readings agree (itself and the others of the
+    ``track_memory`` before it); ``confirm_count`` 1 switches the test off: every reading
+    counts. The controller asks one more agreeing reading (``extra`` 1) before it stops the
+    robot for the centre alone than before it starts an obstacle manoeuvre.
     """
-    if track.count >= config.confirm_count + 1:
-        return True
-    if track.count < config.confirm_count:
-        return False
-    tolerance_m = _tolerance_m(track.distance_m, speed_mps, config)
-    return math.isnan(track.prior_m) or track.prior_m >= track.distance_m - tolerance_m
+    if config.confirm_count == 1:
+        return track.support >= 1
+    return track.support >= min(config.confirm_count + extra, config.track_memory + 1)
 
 
 def scaled_taus(taus: RoiTaus, factor: float) -> RoiTaus:

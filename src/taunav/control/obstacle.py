@@ -19,7 +19,9 @@ offset heading and Tau Balancing straightens it).
 
 In PASS an obstacle seen again (centre small, sides balanced) restarts the offset, up to
 ``max_attempts``; after that, or whenever an obstacle shows a centre tau at or below
-``emergency_centre_tau_s``, the machine goes to STOPPED, which holds until reset.
+``emergency_centre_tau_s``, the machine goes to STOPPED, which holds until reset: the
+controller then hands the stop to its recovery (:mod:`taunav.control.recovery`), which resets
+this machine when it gives the robot back to the normal cycle.
 
 :func:`step_obstacle` is pure: the state is a frozen :class:`ObstacleState` passed in and
 returned, the clock is the stamp passed in.
@@ -48,6 +50,7 @@ __all__ = [
     "ObstacleState",
     "arc_lateral_m",
     "choose_free_side",
+    "roomier_side",
     "step_obstacle",
 ]
 
@@ -154,6 +157,20 @@ def _side_room_s(taus: RoiTaus, side: Side) -> float | None:
     return sum(values) / len(values) if values else None
 
 
+def roomier_side(taus: RoiTaus, *, default: Side) -> Side:
+    """The side whose valid far and inner taus are larger on average (the wider view).
+
+    What the recovery turns towards: unlike :func:`choose_free_side` it does not look past an
+    object first, it asks where the walls are farther. ``default`` when a side has no valid
+    region or the means are equal.
+    """
+    left = _side_room_s(taus, Side.LEFT)
+    right = _side_room_s(taus, Side.RIGHT)
+    if left is None or right is None or left == right:
+        return default
+    return Side.LEFT if left > right else Side.RIGHT
+
+
 def choose_free_side(taus: RoiTaus, *, default: Side) -> Side:
     """The side with more room beside the object ahead.
 
@@ -165,11 +182,7 @@ def choose_free_side(taus: RoiTaus, *, default: Side) -> Side:
     """
     if not (math.isnan(taus.left) or math.isnan(taus.right)) and taus.left != taus.right:
         return Side.LEFT if taus.left > taus.right else Side.RIGHT
-    left = _side_room_s(taus, Side.LEFT)
-    right = _side_room_s(taus, Side.RIGHT)
-    if left is None or right is None or left == right:
-        return default
-    return Side.LEFT if left > right else Side.RIGHT
+    return roomier_side(taus, default=default)
 
 
 def _is_emergency(scene: Scene, taus: RoiTaus, config: ObstacleConfig) -> bool:

@@ -25,23 +25,42 @@ Timing, at a stamp ``t``:
   ignored: the previous output is repeated with ``perceived = False`` and the field is dropped.
   A jump back by ``clock_reset_s`` or more is a clock restart: the controller resets.
 
+Centre plausibility (:mod:`taunav.control.centre`): the centre tau counts as something close
+ahead (an obstacle scene, the manoeuvre's emergency stop, a stop ahead) only once
+``recovery.confirm_count`` consecutive perceive steps agree with the distance driven; an
+unconfirmed small centre tau is left out of the obstacle test (the scene is classified without
+it). Sensor noise in a uniform far view gives random centre taus, a surface approached gives
+a track.
+
 Safety: the command is zero speed once the last usable perceive step (scene not LOST) is
-``safety.lost_timeout_s`` old and a later perceive step has failed, and while the obstacle
-manoeuvre is STOPPED (latched until :meth:`SpaController.reset`). Every command passes through
-the laws' saturation and :class:`~taunav.types.Command`, and no law is applied to a missing
-region, so the output is always finite.
+``safety.lost_timeout_s`` old and a later perceive step has failed, when the obstacle manoeuvre
+stops (STOPPED), and when a confirmed centre tau at or below ``recovery.stop_centre_tau_s``
+shows a surface across the path outside an obstacle offset. A stop is never final: it starts the
+recovery (:mod:`taunav.control.recovery`: wait, creep forward sensing, back off, turn in
+place), which hands back to the normal cycle (obstacle manoeuvre reset, a fresh sense phase) or,
+after ``recovery.max_attempts``, declares the way blocked (``ControlOutput.blocked``: zero speed
+for good). With ``recovery.enabled = false`` a stop holds as before (lost until perception
+comes back, STOPPED until :meth:`SpaController.reset`). Every command passes through the laws'
+saturation and :class:`~taunav.types.Command` (reverse only while backing off), and no law is
+applied to a missing region, so the output is always finite.
 """
 
 from __future__ import annotations
 
 import math
 from collections import deque
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from enum import Enum
 from typing import TYPE_CHECKING, Any, Final, Protocol
 
 from taunav.config.control import ControllerConfig, LawsConfig, SingleWallSetpoint, at_speed
 from taunav.config.run import DEFAULT_SPEED_MPS
+from taunav.control.centre import (
+    CentreTrack,
+    centre_confirmed,
+    scaled_taus,
+    update_centre_track,
+)
 from taunav.control.laws import (
     TAU_LIMIT_S,
     saturate_speed,
@@ -56,11 +75,27 @@ from taunav.control.obstacle import (
     ObstaclePhase,
     ObstacleState,
     arc_lateral_m,
+    roomier_side,
     step_obstacle,
 )
-from taunav.control.scene import Scene, SceneState, scene_applicable, update_scene
+from taunav.control.recovery import (
+    RecoveryPhase,
+    RecoveryState,
+    StopReason,
+    advance_recovery,
+    recovery_perceived,
+    start_recovery,
+    step_recovery,
+)
+from taunav.control.scene import (
+    Scene,
+    SceneState,
+    classify_scene,
+    scene_applicable,
+    update_scene,
+)
 from taunav.errors import ConfigError, InputError
-from taunav.types import Command, RoiTaus
+from taunav.types import Command, RoiTaus, Side
 
 if TYPE_CHECKING:
     from taunav.types import FlowField
@@ -134,8 +169,11 @@ class ControlOutput:
         mode: The scene the controller acts on (OBSTACLE during the whole manoeuvre).
         roi_taus: The region taus perceived at this step; None when the step did not perceive.
         perceived: Whether this step ran the perceive step (classify and choose an action).
-        stopped: Whether the command is a safety stop (lost too long, or unresolved obstacle).
+        stopped: Whether the command is a safety stop (lost too long, unresolved obstacle,
+            a surface across the path, waiting in the recovery, blocked).
         obstacle_phase: State of the obstacle manoeuvre.
+        recovery: State of the recovery from a stop (IDLE in the normal cycle).
+        blocked: The controller has declared the way blocked: zero speed from here on.
     """
 
     command: Command
@@ -145,6 +183,8 @@ class ControlOutput:
     perceived: bool = False
     stopped: bool = False
     obstacle_phase: ObstaclePhase = ObstaclePhase.IDLE
+    recovery: RecoveryPhase = RecoveryPhase.IDLE
+    blocked: bool = False
 
 
 def choose_yaw_rate(
@@ -178,6 +218,10 @@ def choose_yaw_rate(
         u = single_wall(taus, side=scene.side, k=laws.k_single_wall, c_s=c_s)
     return saturate_yaw_rate(u, max_radps=laws.yaw_rate_max_radps)
 
+
+#: An inner tau at most this times the far tau on its side (both sides) reads as a surface
+#: across the path: about 1 for a frontal wall; side walls of a corridor read about 2.
+_WALL_RATIO: Final = 1.25
 
 #: Obstacle phases whose decisions use the dead-reckoned heading and lateral displacement.
 _DEAD_RECKONED: Final = frozenset({ObstaclePhase.OFFSET, ObstaclePhase.SHIFT, ObstaclePhase.RETURN})
@@ -263,6 +307,13 @@ class SpaController:
         self._last_perceive_ok = True
         self._turned_rad = 0.0
         self._shifted_m = 0.0
+        self._travelled_m = 0.0
+        self._track = CentreTrack()
+        self._centre_s = math.nan  # last confirmed centre tau, at the cruising speed
+        self._ahead_s = math.nan  # a surface across the path to stop for: centre or both inner
+        self._free_side: Side | None = None  # the freer side of the last usable perceive step
+        self._halt: StopReason | None = None
+        self._recovery = RecoveryState()
 
     def needs_frame(self, stamp_s: float) -> bool:
         """Whether a step at ``stamp_s`` could use that frame's flow, now or as a reference.
@@ -289,6 +340,8 @@ class SpaController:
         stamp = float(stamp_s)
         last = self._last_stamp_s
         if not self._config.spa.enabled or last is None or not math.isfinite(stamp):
+            return True
+        if self._recovery.active:
             return True
         if stamp < last - self._config.safety.clock_reset_s or self._phase is not Phase.ACT:
             return True
@@ -318,15 +371,7 @@ class SpaController:
             self.reset()
             last = None
         if last is not None and stamp <= last and self._last_output is not None:
-            previous = self._last_output
-            return ControlOutput(
-                command=previous.command,
-                phase=previous.phase,
-                mode=previous.mode,
-                perceived=False,
-                stopped=previous.stopped,
-                obstacle_phase=previous.obstacle_phase,
-            )
+            return replace(self._last_output, roi_taus=None, perceived=False)
         if last is None:
             self._start_phase(self._phase, stamp)
             self._last_good_s = stamp
@@ -334,21 +379,38 @@ class SpaController:
             # The previous command was held over (last, stamp]: dead-reckon it for the offset.
             # Only a manoeuvre in progress uses it (IDLE starts from zero; PASS ignores it).
             held = self._last_output.command if self._last_output is not None else None
-            if held is not None and self._obstacle.phase in _DEAD_RECKONED:
-                self._shifted_m += arc_lateral_m(
-                    speed_mps=held.speed_mps,
-                    yaw_rate_radps=held.yaw_rate_radps,
-                    heading_rad=self._obstacle.turned_rad + self._turned_rad,
-                    duration_s=stamp - last,
-                )
-            self._turned_rad += self._command_yaw_rate() * (stamp - last)
+            if held is not None:
+                self._dead_reckon(held, stamp - last)
         self._last_stamp_s = stamp
-        if self._config.spa.enabled:
+        if self._recovery.active:
+            output = self._step_recovery(field, stamp)
+        elif self._config.spa.enabled:
             output = self._step_spa(field, stamp)
         else:
             output = self._step_continuous(field, stamp)
+        if output.stopped and not self._recovery.active and self._config.recovery.enabled:
+            output = self._begin_recovery(output, stamp)
         self._last_output = output
         return output
+
+    def _dead_reckon(self, held: Command, duration_s: float) -> None:
+        """Integrate the command held over ``duration_s``: heading, lateral offset, distance."""
+        # Only a manoeuvre in progress uses the lateral offset (IDLE starts from zero; PASS
+        # ignores it).
+        if self._obstacle.phase in _DEAD_RECKONED:
+            self._shifted_m += arc_lateral_m(
+                speed_mps=held.speed_mps,
+                yaw_rate_radps=held.yaw_rate_radps,
+                heading_rad=self._obstacle.turned_rad + self._turned_rad,
+                duration_s=duration_s,
+            )
+        moved_m = held.speed_mps * duration_s
+        turned_rad = held.yaw_rate_radps * duration_s
+        self._turned_rad += turned_rad
+        self._travelled_m += moved_m
+        self._recovery = advance_recovery(
+            self._recovery, moved_m=moved_m, turned_rad=turned_rad, config=self._config.recovery
+        )
 
     # -- cycle -------------------------------------------------------------------------------
 
@@ -404,15 +466,69 @@ class SpaController:
 
     # -- perceive ----------------------------------------------------------------------------
 
+    def _track_centre(self, taus: RoiTaus, speed_mps: float) -> RoiTaus:
+        """Add the centre to its track; the taus at the cruising speed, phantom centre left out.
+
+        Taus sensed at ``speed_mps`` are scaled to the cruising speed (thresholds are set for
+        it). An unconfirmed centre that would make the scene an obstacle is dropped (NaN).
+        """
+        recovery = self._config.recovery
+        self._track = update_centre_track(
+            self._track,
+            tau_s=taus.centre,
+            speed_mps=speed_mps,
+            travelled_m=self._travelled_m,
+            turned_rad=self._turned_rad,
+            config=recovery,
+        )
+        self._travelled_m = 0.0
+        if speed_mps != self._speed_mps and self._speed_mps > 0.0:
+            taus = scaled_taus(taus, speed_mps / self._speed_mps)
+        confirmed = centre_confirmed(self._track, recovery)
+        self._centre_s = taus.centre if confirmed else math.nan
+        # Stopping for the centre alone takes one more agreeing reading than an obstacle.
+        stop_s = taus.centre if centre_confirmed(self._track, recovery, extra=1) else math.nan
+        # A surface across the whole path (a wall; close up, the centre region alone may see
+        # too few features): a frontal plane reads about the same tau in every region, while
+        # side walls read smaller taus the farther out the region.
+        across = (
+            taus.left <= _WALL_RATIO * taus.far_left and taus.right <= _WALL_RATIO * taus.far_right
+        )
+        inner_s = max(taus.left, taus.right) if across else math.nan
+        self._ahead_s = min((t for t in (stop_s, inner_s) if not math.isnan(t)), default=math.nan)
+        if (
+            not confirmed
+            and not math.isnan(taus.centre)
+            and classify_scene(taus, config=self._effective.scene) is Scene.OBSTACLE
+        ):
+            return replace(taus, centre=math.nan)
+        return taus
+
+    def _near_ahead(self, limit_s: float) -> bool:
+        """Whether a surface ahead is confirmed at or below ``limit_s`` (cruising speed)."""
+        return not math.isnan(self._ahead_s) and self._ahead_s <= limit_s
+
+    def _stops_ahead(self, action: ObstacleAction) -> bool:
+        """A surface across the path at the stop tau, outside an obstacle offset."""
+        recovery = self._config.recovery
+        return (
+            recovery.enabled
+            and action in (ObstacleAction.NONE, ObstacleAction.PASS)
+            and not math.isnan(self._ahead_s)
+            and self._ahead_s <= recovery.stop_centre_tau_s
+        )
+
     def _perceive(self, taus: RoiTaus, stamp_s: float) -> tuple[Command, float]:
         """Classify, run the obstacle machine, choose the action and how long to hold it."""
         laws = self._effective.laws
+        taus = self._track_centre(taus, self._speed_mps)
         previous_mode = self._scene.mode
         self._scene = update_scene(self._scene, taus, config=self._effective.scene)
         mode, raw = self._scene.mode, self._scene.raw
         self._last_perceive_ok = mode is not Scene.LOST
         if self._last_perceive_ok:
             self._last_good_s = stamp_s
+            self._free_side = roomier_side(taus, default=self._recovery.side)
         if mode is not previous_mode and mode in (Scene.SINGLE_WALL_LEFT, Scene.SINGLE_WALL_RIGHT):
             self._c_single_wall_s = self._single_wall_setpoint(mode, taus)
         decision = step_obstacle(
@@ -434,6 +550,9 @@ class SpaController:
         self._mode = Scene.OBSTACLE if action is not ObstacleAction.NONE else mode
         if action is ObstacleAction.STOP:
             return Command.stop(), 0.0
+        if self._stops_ahead(action):
+            self._halt = StopReason.AHEAD
+            return Command.stop(), 0.0
         if action is ObstacleAction.OFFSET:
             yaw = saturate_yaw_rate(decision.yaw_rate_radps, max_radps=laws.yaw_rate_max_radps)
         elif action is ObstacleAction.PASS:
@@ -452,17 +571,116 @@ class SpaController:
         tau_s = min(TAU_LIMIT_S, max(-TAU_LIMIT_S, float(getattr(taus, region))))
         return min(laws.c_max_s, max(laws.c_min_s, tau_s))
 
-    # -- output ------------------------------------------------------------------------------
+    # -- recovery ----------------------------------------------------------------------------
 
-    def _command_yaw_rate(self) -> float:
-        return 0.0 if self._last_output is None else self._last_output.command.yaw_rate_radps
+    def _begin_recovery(self, output: ControlOutput, stamp_s: float) -> ControlOutput:
+        """The normal cycle stopped the robot: hand the stop to the recovery machine."""
+        if self._halt is not None:
+            reason = self._halt
+        elif self._obstacle.phase is ObstaclePhase.STOPPED:
+            reason = StopReason.OBSTACLE
+        else:
+            reason = StopReason.LOST
+        self._halt = None
+        self._recovery = start_recovery(
+            self._recovery,
+            stamp_s=stamp_s,
+            reason=reason,
+            # Never creep towards a surface within the emergency distance.
+            near=self._near_ahead(self._effective.obstacle.emergency_centre_tau_s),
+            side=self._free_side,
+            config=self._config.recovery,
+        )
+        phase = self._recovery.phase
+        return replace(output, recovery=phase, blocked=phase is RecoveryPhase.BLOCKED)
+
+    def _step_recovery(self, field: PooledSample | None, stamp_s: float) -> ControlOutput:
+        """One step of the recovery: its command, and in CREEP the sense windows."""
+        config = self._config.recovery
+        was_creeping = self._recovery.phase is RecoveryPhase.CREEP
+        decision = step_recovery(self._recovery, stamp_s=stamp_s, config=config)
+        self._recovery = decision.state
+        taus: RoiTaus | None = None
+        if decision.sense and not was_creeping:
+            self._start_phase(Phase.SENSE, stamp_s)  # the first window starts here
+        elif decision.sense:
+            self._pool_field(field, stamp_s)
+            if self._elapsed(stamp_s, self._config.spa.alpha_s):
+                taus = self._perceive_creep(stamp_s)
+        if self._recovery.phase is RecoveryPhase.IDLE:
+            return self._hand_back(stamp_s, taus)
+        command = decision.command
+        if self._recovery is not decision.state:  # the window sent it on (BACK_OFF)
+            again = step_recovery(self._recovery, stamp_s=stamp_s, config=config)
+            self._recovery, command = again.state, again.command
+        return self._recovery_output(command, taus=taus)
+
+    def _perceive_creep(self, stamp_s: float) -> RoiTaus:
+        """The end of a creep sense window: what it shows, told to the recovery machine."""
+        spa = self._config.spa
+        enough = self._pool.n_frames >= spa.min_frames
+        pooled = self._pool.result() if enough else RoiTaus.missing(stamp_s=stamp_s)
+        taus = self._track_centre(pooled, self._config.recovery.creep_speed_mps)
+        self._turned_rad = 0.0
+        usable = classify_scene(taus, config=self._effective.scene) is not Scene.LOST
+        side = roomier_side(taus, default=self._recovery.side) if usable else None
+        clear_s = self._config.recovery.clear_centre_tau_s
+        self._recovery = recovery_perceived(
+            self._recovery,
+            stamp_s=stamp_s,
+            usable=usable,
+            near=self._near_ahead(self._config.recovery.stop_centre_tau_s),
+            clear=math.isnan(self._centre_s) or self._centre_s > clear_s,
+            side=side,
+            config=self._config.recovery,
+        )
+        self._start_phase(Phase.SENSE, stamp_s)  # the next window
+        return taus
+
+    def _hand_back(self, stamp_s: float, taus: RoiTaus | None) -> ControlOutput:
+        """The creep found a usable scene: the normal cycle starts afresh with a sense phase."""
+        self._obstacle = ObstacleState()
+        self._scene = SceneState()
+        if taus is not None:
+            self._scene = update_scene(self._scene, taus, config=self._effective.scene)
+        self._mode = self._scene.mode
+        self._last_good_s = stamp_s
+        self._last_perceive_ok = True
+        self._turned_rad = 0.0
+        self._shifted_m = 0.0
+        self._window.clear()
+        self._act_s = self._config.spa.beta_s
+        self._action = Command(self._speed_mps, 0.0)
+        self._start_phase(Phase.SENSE if self._config.spa.enabled else Phase.CONTINUOUS, stamp_s)
+        return self._output(self._action, taus=taus)
+
+    def _recovery_output(self, command: Command, *, taus: RoiTaus | None) -> ControlOutput:
+        phase = self._recovery.phase
+        limit_mps = self._config.laws.speed_max_mps
+        speed = max(-limit_mps, min(limit_mps, command.speed_mps))
+        yaw = saturate_yaw_rate(
+            command.yaw_rate_radps, max_radps=self._effective.laws.yaw_rate_max_radps
+        )
+        return ControlOutput(
+            command=Command(speed, yaw),
+            phase=Phase.SENSE if phase is RecoveryPhase.CREEP else Phase.ACT,
+            mode=self._mode,
+            roi_taus=taus,
+            perceived=taus is not None,
+            stopped=phase in (RecoveryPhase.WAIT, RecoveryPhase.BLOCKED),
+            obstacle_phase=self._obstacle.phase,
+            recovery=phase,
+            blocked=phase is RecoveryPhase.BLOCKED,
+        )
+
+    # -- output ------------------------------------------------------------------------------
 
     def _output(self, command: Command, *, taus: RoiTaus | None = None) -> ControlOutput:
         stamp_s = self._last_stamp_s if self._last_stamp_s is not None else 0.0
         lost_s = stamp_s - self._last_good_s
         lost = not self._last_perceive_ok and lost_s >= self._config.safety.lost_timeout_s
         blocked = self._obstacle.phase is ObstaclePhase.STOPPED
-        stopped = lost or blocked
+        stopped = lost or blocked or self._halt is not None
         safe = (
             Command.stop()
             if stopped

@@ -184,7 +184,7 @@ def run_episode(
                     image=obs if info["frame_rendered"] else None, flow=flow, step=step,
                     command=step.command, pose=info["pose"],
                 ))  # fmt: skip
-            if env.done:
+            if env.done or step.blocked:  # the controller declared the way blocked: end here
                 break
             track = not skip or pipeline.needs_frame(env.next_stamp_s)
             obs, _, truncated, info = env.step(step.command, render=track or writer is not None)
@@ -194,9 +194,10 @@ def run_episode(
         modes=record.modes,
         centreline_m=None if env.world.centreline is None else np.asarray(env.world.centreline),
         collided=bool(info["collided"]), goal_reached=bool(info["goal_reached"]),
-        truncated=bool(truncated), frames=len(record.t_s),
+        truncated=bool(truncated), frames=len(record.t_s), blocked=step.blocked,
         wall_time_s=time.perf_counter() - wall_start,
         goal_xy_m=None if env.world.goal is None else (env.world.goal.x_m, env.world.goal.y_m),
+        goal_radius_m=0.0 if env.world.goal is None else env.world.goal.radius_m,
     )  # fmt: skip
     if out is not None:
         write_run_artefacts(out, world=env.world, record=record, metrics=metrics, config=cfg,
