@@ -93,6 +93,11 @@ class FlowField:
         """Number of features."""
         return int(self.x_px.size)
 
+    @property
+    def n_seen(self) -> int:
+        """Features of the frame pair (the same as ``size``; see ``SpaController``)."""
+        return int(self.x_px.size)
+
 
 @dataclass(frozen=True)
 class RoiTaus:

@@ -17,6 +17,10 @@ from taunav.control import ControllerConfig, Scene, SpaConfig, SpaController
 from taunav.types import FlowField, RoiTaus
 
 HZ = 30.0
+
+#: One feature with zero flow: the scripted pools ignore the flow, and a camera that sees
+#: something (a flow field without any feature is a blind camera: SpaController.BLIND_FRAMES).
+SEEN = ([1.0], [1.0], [0.0], [0.0])
 SPEED_MPS = 0.5
 # Horizontal extent of each reference region in degrees left of the optical axis, for a
 # 122 deg hFOV pinhole: angle = atan((2 x - 1) tan(61 deg)) at column fraction x.
@@ -90,7 +94,7 @@ def drive(
     dt = 1.0 / HZ
     poses, modes = [], []
     for k in range(int(duration_s * HZ)):
-        out = ctrl.step(FlowField(752, 480, dt, [], [], [], []), k * dt)
+        out = ctrl.step(FlowField(752, 480, dt, *SEEN), k * dt)
         speed, yaw = out.command
         x, y, theta = pool.pose
         pool.pose[:] = [x + speed * math.cos(theta) * dt, y + speed * math.sin(theta) * dt,

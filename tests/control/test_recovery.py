@@ -41,7 +41,7 @@ from taunav.errors import InputError
 from taunav.types import Command, FlowField, RoiTaus, Side
 
 from .test_closed_loop import HZ as RAY_HZ
-from .test_closed_loop import RayCastPool, walls
+from .test_closed_loop import SEEN, RayCastPool, walls
 
 if TYPE_CHECKING:
     from collections.abc import Callable
@@ -84,9 +84,7 @@ def run(
 ) -> list[tuple[float, ControlOutput]]:
     ctrl = SpaController(config, accumulator=ScriptPool(script), speed_mps=0.5)
     times = [k * FRAME_S for k in range(round(duration_s * HZ))]
-    return [
-        (t, ctrl.step(FlowField(752, 480, FRAME_S, [], [], [], [], stamp_s=t), t)) for t in times
-    ]
+    return [(t, ctrl.step(FlowField(752, 480, FRAME_S, *SEEN, stamp_s=t), t)) for t in times]
 
 
 def entered(outputs: list[tuple[float, ControlOutput]]) -> list[tuple[RecoveryPhase, float]]:
@@ -288,7 +286,7 @@ def test_recovery_disabled_keeps_the_old_stop() -> None:
 def test_needs_frame_in_recovery() -> None:
     ctrl = SpaController(CONFIG, accumulator=ScriptPool(lambda call: RoiTaus.missing()))
     for k in range(round(3.0 * HZ)):
-        ctrl.step(FlowField(752, 480, FRAME_S, [], [], [], [], stamp_s=k * FRAME_S), k * FRAME_S)
+        ctrl.step(FlowField(752, 480, FRAME_S, *SEEN, stamp_s=k * FRAME_S), k * FRAME_S)
     assert ctrl.needs_frame(3.0)  # every frame may be a creep window's
 
 
@@ -487,7 +485,7 @@ def drive(
     dt = 1.0 / RAY_HZ
     poses, outputs = [], []
     for k in range(int(duration_s * RAY_HZ)):
-        out = ctrl.step(FlowField(752, 480, dt, [], [], [], []), k * dt)
+        out = ctrl.step(FlowField(752, 480, dt, *SEEN), k * dt)
         speed, yaw = out.command
         pool.speed_mps = speed
         x, y, theta = pool.pose
@@ -515,3 +513,22 @@ def test_a_dead_end_is_declared_blocked_without_touching_a_wall() -> None:
         len(outputs) / RAY_HZ - first_stop
         < worst_case_s(RECOVERY) + 2 * RECOVERY.confirm_count * 0.4 + 5.0
     )
+
+
+def test_a_blind_camera_holds_the_stop_and_the_recovery_goes_on_when_it_sees() -> None:
+    # Perception lost (every region missing) with a camera that sees no feature at all (black,
+    # covered): the robot stops after safety.lost_timeout_s (1.5 s) and never creeps or backs
+    # off blind. Once frames with features come back (t >= 6 s) the recovery goes on from
+    # WAIT, which it had not left: its first creep comes 0.5 s (wait_s) later at the latest.
+    ctrl = SpaController(CONFIG, accumulator=ScriptPool(lambda _: RoiTaus.missing()), speed_mps=0.5)
+    outputs = []
+    for k in range(round(8.0 * HZ)):
+        t = k * FRAME_S
+        features = SEEN if t >= 6.0 else ([], [], [], [])
+        outputs.append((t, ctrl.step(FlowField(752, 480, FRAME_S, *features, stamp_s=t), t)))
+    blind = [(t, out) for t, out in outputs if 1.6 <= t < 6.0]
+    assert all(out.command.speed_mps == 0.0 for _, out in blind)
+    assert all(out.recovery is RecoveryPhase.WAIT for _, out in blind)
+    creeping = [t for t, out in outputs if out.recovery is RecoveryPhase.CREEP]
+    assert creeping
+    assert 6.0 <= creeping[0] <= 6.0 + RECOVERY.wait_s + 3 * FRAME_S

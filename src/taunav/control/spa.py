@@ -101,6 +101,7 @@ if TYPE_CHECKING:
     from taunav.types import FlowField
 
 __all__ = [
+    "BLIND_FRAMES",
     "DEFAULT_SPEED_MPS",
     "ControlOutput",
     "Phase",
@@ -110,6 +111,10 @@ __all__ = [
     "choose_yaw_rate",
 ]
 
+
+#: Frames without a single feature after which the camera counts as blind: the recovery from a
+#: stop then holds still (a frame or two of a blank view is a glitch, not blindness).
+BLIND_FRAMES: Final = 3
 
 #: Stamps are floats (k / 60 is not exact) and a flow interval crosses the wire as float32
 #: (OpticalFlow.dt: up to ~2e-9 s off at 30 Hz): a phase ends, and a field counts as inside
@@ -127,6 +132,10 @@ class PooledSample(Protocol):
     @property
     def dt_s(self) -> float:
         """Length of the measured interval, seconds, > 0."""
+
+    @property
+    def n_seen(self) -> int:
+        """Features the camera saw in this frame (with a tau or not), >= 0."""
 
 
 class TauPool(Protocol):
@@ -314,6 +323,7 @@ class SpaController:
         self._free_side: Side | None = None  # the freer side of the last usable perceive step
         self._halt: StopReason | None = None
         self._recovery = RecoveryState()
+        self._blind_frames = 0
 
     def needs_frame(self, stamp_s: float) -> bool:
         """Whether a step at ``stamp_s`` could use that frame's flow, now or as a reference.
@@ -382,6 +392,10 @@ class SpaController:
             if held is not None:
                 self._dead_reckon(held, stamp - last)
         self._last_stamp_s = stamp
+        if field is not None:
+            # A camera that sees no feature at all (black, covered, blinded) cannot tell what
+            # is ahead: the recovery must not creep or back off blind (see _step_recovery).
+            self._blind_frames = self._blind_frames + 1 if field.n_seen == 0 else 0
         if self._recovery.active:
             output = self._step_recovery(field, stamp)
         elif self._config.spa.enabled:
@@ -595,7 +609,14 @@ class SpaController:
         return replace(output, recovery=phase, blocked=phase is RecoveryPhase.BLOCKED)
 
     def _step_recovery(self, field: PooledSample | None, stamp_s: float) -> ControlOutput:
-        """One step of the recovery: its command, and in CREEP the sense windows."""
+        """One step of the recovery: its command, and in CREEP the sense windows.
+
+        While the camera is blind (its last BLIND_FRAMES frames showed no feature at all) the
+        machine holds where it is with a stop: it neither creeps nor backs off without sight,
+        and goes on where it was when the camera sees again.
+        """
+        if self._blind_frames >= BLIND_FRAMES:
+            return self._recovery_output(Command(0.0, 0.0), taus=None)
         config = self._config.recovery
         was_creeping = self._recovery.phase is RecoveryPhase.CREEP
         decision = step_recovery(self._recovery, stamp_s=stamp_s, config=config)

@@ -80,6 +80,11 @@ class FrameSamples:
         """Samples per region, layout order."""
         return tuple(int(values.size) for values in self.taus_s)
 
+    @property
+    def n_seen(self) -> int:
+        """Features of the frame, with a tau or not: 0 only for a camera that saw nothing."""
+        return sum(self.counts) + self.n_dropped + self.n_outside
+
     def as_float32(self) -> FrameSamples:
         """The same samples rounded to float32, the precision of the wire (TauValues)."""
         rounded = tuple(values.astype(np.float32).astype(np.float64) for values in self.taus_s)
