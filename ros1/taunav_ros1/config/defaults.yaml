@@ -49,7 +49,7 @@ taunav_controller:
     yaw_rate_max_radps: 1.0  # Yaw rate saturation, rad/s, > 0 (reference: 1 rad/s).
   obstacle:
     default_side: left  # Side to offset to when the side taus do not tell which has more room.
-    emergency_centre_tau_s: 0.6  # Obstacle with a centre tau at or below this: stop (latched until reset), seconds, >= 0.
+    emergency_centre_tau_s: 0.6  # Obstacle with a centre tau at or below this: stop, and the recovery takes over (recovery.*; latched until reset when it is off); the robot never creeps towards a surface this close, seconds, >= 0.
     enabled: true  # False = no manoeuvre: an obstacle scene is handled by Tau Balancing alone (the thesis's behaviour), still stopping below the emergency tau.
     hold_offset: true  # Sense-Perceive-Act: hold a FIXED_YAW_RATE offset through one act phase long enough to complete the heading change (as the reference tripled its act phase), instead of interleaving sense phases; the offset is open-loop anyway.
     k_offset: 1.0  # SINGLE_WALL offset gain, rad/s per s, >= 0.
@@ -61,11 +61,27 @@ taunav_controller:
     offset_timeout_s: 2.0  # Longest offset, seconds, > 0.
     offset_yaw_rate_radps: 1.0  # Yaw rate of the offset, rad/s, > 0 (also the SINGLE_WALL offset's saturation).
     pass_s: 2.0  # Length of the pass state, seconds, >= 0.
+  recovery:
+    back_off_m: 0.3  # Reverse distance per attempt, metres, in [0, 1]: there is no rear camera, so the robot reverses blind, never farther than this.
+    clear_centre_tau_s: 3.5  # A creep hands back to the normal cycle only when no confirmed centre tau (scaled to the cruising speed) is at or below this, seconds, >= stop_centre_tau_s: at 3.5 s (1.75 m at 0.5 m/s), as far as the obstacle scene looks, the normal cycle has room to act.
+    confirm_count: 2  # Centre readings (the latest and the track_memory before it) that must agree with the distance driven for the centre to count as a surface close ahead, integer >= 1 (1 = every reading counts: no plausibility test).
+    creep_m: 0.3  # Longest forward creep per attempt, metres, >= 0 (0 = never creep).
+    creep_speed_mps: 0.12  # Forward speed while creeping and reverse speed while backing off, m/s, in (0, 0.5]. Slow enough that a sense window (spa.alpha_s) moves the robot a few centimetres; taus sensed at this speed are scaled to the cruising speed before any threshold applies.
+    enabled: true  # False = the old behaviour: a stop holds until reset (perception lost) or for good (obstacle stopped), the robot waits for the time limit.
+    max_attempts: 3  # Recoveries (wait, creep, back off, turn) tried before the controller declares the way blocked, integer >= 1. Attempts count from the first stop until the robot has got progress_m past it.
+    progress_m: 1.0  # Displacement past the place of the first stop, along the heading the robot had there (dead-reckoned), that proves a recovery worked: the attempt count starts again from zero, metres, > 0. Driving back the way it came never counts.
+    stop_centre_tau_s: 1.6  # A surface across the path at or below this tau (scaled to the cruising speed) outside an obstacle offset stops the robot (a dead end): a centre tau confirmed by one more reading than confirm_count, or both inner taus when each is at most 1.25 times the far one beside it (a frontal wall reads about one tau everywhere), seconds, >= 0 (0 = no stop ahead). A creep that sees such a surface backs off. The default 1.6 s is 0.8 m at 0.5 m/s from the middle of the sense phase: the front (0.26 m ahead of the camera) stays about 0.2 m clear after one more Sense-Perceive-Act cycle of 0.33 m. (The robot never creeps when a surface was within obstacle.emergency_centre_tau_s at the stop.)
+    track_memory: 2  # Readings before the latest that the test compares it with, integer in [1, 10] (2: one reading pulled off by noise does not hide a real surface).
+    track_tolerance_fraction: 0.25  # Relative tolerance of the consistency test, a fraction of the predicted distance, >= 0 (far readings are noisier).
+    track_tolerance_s: 0.3  # Absolute tolerance of the consistency test, seconds of tau at the speed held while sensing (0.15 m at 0.5 m/s, 0.036 m while creeping), >= 0.
+    turn_rad: 0.785  # Turn in place per attempt, radians, in (0, pi], towards the side that last looked freer (else the side of the previous turn), never beyond a right angle from the heading of the first stop: 0.785 (45 degrees) looks ahead, half left and left (or right).
+    turn_rate_radps: 0.5  # Yaw rate of the turn in place, rad/s, > 0.
+    wait_s: 0.5  # Standing still after a stop before recovering, seconds, >= 0.
   robot:
     speed_mps: 0.5  # Cruising forward speed the controller commands (thesis ch. 3: 0.5 m/s), in [0, max_speed_mps].
   safety:
     clock_reset_s: 1.0  # A stamp this many seconds or more before the previous one is a clock restart (replay loop, simulator reset): the controller resets and starts over. Smaller backward steps and repeated stamps are ignored. Seconds, > 0.
-    lost_timeout_s: 1.5  # Seconds since the last perceive step that saw a usable scene (not lost) after which, once a later perceive step has failed (or, in continuous mode, a frame came without flow), the command is zero speed, > 0. Perception that keeps succeeding never stops the robot, however long a cycle is.
+    lost_timeout_s: 1.5  # Seconds since the last perceive step that saw a usable scene (not lost) after which, once a later perceive step has failed (or, in continuous mode, a frame came without flow), the command is zero speed and the recovery takes over (recovery.*), > 0. Perception that keeps succeeding never stops the robot, however long a cycle is.
   scene:
     confirm_count: 2  # Consecutive perceive steps a new scene must be seen before the mode switches to it, integer >= 1 (1 = no hysteresis). A switch is immediate when the current mode's law cannot be evaluated on the new taus (its regions are missing) and when leaving lost.
     obstacle_balance_s: 0.5  # |imbalance| below which the sides count as balanced, seconds, >= 0 (reference: 0.5 s).
@@ -109,7 +125,7 @@ taunav_combined:
     undistort: false  # Undistort feature positions with the camera's distortion coefficients (CameraInfo d or the calibration YAML) before tau (tau_computation, combined).
   obstacle:
     default_side: left  # Side to offset to when the side taus do not tell which has more room.
-    emergency_centre_tau_s: 0.6  # Obstacle with a centre tau at or below this: stop (latched until reset), seconds, >= 0.
+    emergency_centre_tau_s: 0.6  # Obstacle with a centre tau at or below this: stop, and the recovery takes over (recovery.*; latched until reset when it is off); the robot never creeps towards a surface this close, seconds, >= 0.
     enabled: true  # False = no manoeuvre: an obstacle scene is handled by Tau Balancing alone (the thesis's behaviour), still stopping below the emergency tau.
     hold_offset: true  # Sense-Perceive-Act: hold a FIXED_YAW_RATE offset through one act phase long enough to complete the heading change (as the reference tripled its act phase), instead of interleaving sense phases; the offset is open-loop anyway.
     k_offset: 1.0  # SINGLE_WALL offset gain, rad/s per s, >= 0.
@@ -138,11 +154,27 @@ taunav_combined:
     redetect_fraction: 0.5  # TRACKED: re-detect a strip when it holds fewer tracks than this fraction of its budget; in (0, 1].
     redetect_interval_frames: 10  # TRACKED: a strip below redetect_fraction of its budget that still holds at least redetect_fraction of the tracks its last detection left it with (the texture there cannot fill the budget) is topped up only every this many frames; 1 = on every frame it is low. Sparse textures (the thesis's p = 0.05 walls) keep every strip below half its budget, and detecting there on every frame costs a full detector pass for a handful of new features.
     shi_tomasi_quality: 0.01  # SHI_TOMASI qualityLevel, in (0, 1).
+  recovery:
+    back_off_m: 0.3  # Reverse distance per attempt, metres, in [0, 1]: there is no rear camera, so the robot reverses blind, never farther than this.
+    clear_centre_tau_s: 3.5  # A creep hands back to the normal cycle only when no confirmed centre tau (scaled to the cruising speed) is at or below this, seconds, >= stop_centre_tau_s: at 3.5 s (1.75 m at 0.5 m/s), as far as the obstacle scene looks, the normal cycle has room to act.
+    confirm_count: 2  # Centre readings (the latest and the track_memory before it) that must agree with the distance driven for the centre to count as a surface close ahead, integer >= 1 (1 = every reading counts: no plausibility test).
+    creep_m: 0.3  # Longest forward creep per attempt, metres, >= 0 (0 = never creep).
+    creep_speed_mps: 0.12  # Forward speed while creeping and reverse speed while backing off, m/s, in (0, 0.5]. Slow enough that a sense window (spa.alpha_s) moves the robot a few centimetres; taus sensed at this speed are scaled to the cruising speed before any threshold applies.
+    enabled: true  # False = the old behaviour: a stop holds until reset (perception lost) or for good (obstacle stopped), the robot waits for the time limit.
+    max_attempts: 3  # Recoveries (wait, creep, back off, turn) tried before the controller declares the way blocked, integer >= 1. Attempts count from the first stop until the robot has got progress_m past it.
+    progress_m: 1.0  # Displacement past the place of the first stop, along the heading the robot had there (dead-reckoned), that proves a recovery worked: the attempt count starts again from zero, metres, > 0. Driving back the way it came never counts.
+    stop_centre_tau_s: 1.6  # A surface across the path at or below this tau (scaled to the cruising speed) outside an obstacle offset stops the robot (a dead end): a centre tau confirmed by one more reading than confirm_count, or both inner taus when each is at most 1.25 times the far one beside it (a frontal wall reads about one tau everywhere), seconds, >= 0 (0 = no stop ahead). A creep that sees such a surface backs off. The default 1.6 s is 0.8 m at 0.5 m/s from the middle of the sense phase: the front (0.26 m ahead of the camera) stays about 0.2 m clear after one more Sense-Perceive-Act cycle of 0.33 m. (The robot never creeps when a surface was within obstacle.emergency_centre_tau_s at the stop.)
+    track_memory: 2  # Readings before the latest that the test compares it with, integer in [1, 10] (2: one reading pulled off by noise does not hide a real surface).
+    track_tolerance_fraction: 0.25  # Relative tolerance of the consistency test, a fraction of the predicted distance, >= 0 (far readings are noisier).
+    track_tolerance_s: 0.3  # Absolute tolerance of the consistency test, seconds of tau at the speed held while sensing (0.15 m at 0.5 m/s, 0.036 m while creeping), >= 0.
+    turn_rad: 0.785  # Turn in place per attempt, radians, in (0, pi], towards the side that last looked freer (else the side of the previous turn), never beyond a right angle from the heading of the first stop: 0.785 (45 degrees) looks ahead, half left and left (or right).
+    turn_rate_radps: 0.5  # Yaw rate of the turn in place, rad/s, > 0.
+    wait_s: 0.5  # Standing still after a stop before recovering, seconds, >= 0.
   robot:
     speed_mps: 0.5  # Cruising forward speed the controller commands (thesis ch. 3: 0.5 m/s), in [0, max_speed_mps].
   safety:
     clock_reset_s: 1.0  # A stamp this many seconds or more before the previous one is a clock restart (replay loop, simulator reset): the controller resets and starts over. Smaller backward steps and repeated stamps are ignored. Seconds, > 0.
-    lost_timeout_s: 1.5  # Seconds since the last perceive step that saw a usable scene (not lost) after which, once a later perceive step has failed (or, in continuous mode, a frame came without flow), the command is zero speed, > 0. Perception that keeps succeeding never stops the robot, however long a cycle is.
+    lost_timeout_s: 1.5  # Seconds since the last perceive step that saw a usable scene (not lost) after which, once a later perceive step has failed (or, in continuous mode, a frame came without flow), the command is zero speed and the recovery takes over (recovery.*), > 0. Perception that keeps succeeding never stops the robot, however long a cycle is.
   scene:
     confirm_count: 2  # Consecutive perceive steps a new scene must be seen before the mode switches to it, integer >= 1 (1 = no hysteresis). A switch is immediate when the current mode's law cannot be evaluated on the new taus (its regions are missing) and when leaving lost.
     obstacle_balance_s: 0.5  # |imbalance| below which the sides count as balanced, seconds, >= 0 (reference: 0.5 s).
@@ -181,6 +213,8 @@ taunav_sim:
     # focal_y_px:  # Override of the vertical focal length; None means equal to fx (square).
     height_px: 480  # Image height, pixels (camera.height_px).
     hfov_deg: 122.0  # Horizontal field of view, degrees, in (0, 180) (camera.hfov_deg); not used when focal_x_px is given.
+    k1: 0.0  # Radial lens distortion, second order (OpenCV model, dimensionless): a ray at normalised pinhole radius r is imaged at r (1 + k1 r^2 + k2 r^4); 0 = none, < 0 barrel (a wide-angle lens, e.g. -0.3), > 0 pincushion. The pinhole intrinsics are then those of the calibration (fx from hfov_deg or focal_x_px), the frames are distorted, and the run's pipeline undistorts feature positions with them. The model must not fold over inside the image (a ConfigError says when it does).
+    k2: 0.0  # Radial lens distortion, fourth order (OpenCV k2); 0 = none.
     mount_height_m: 0.3  # Height of the optical centre above the floor.
     # principal_x_px:  # Override of the principal point's column; None means the image centre, (width_px - 1) / 2.
     # principal_y_px:  # Override of the principal point's row; None means (height_px - 1) / 2.

@@ -85,6 +85,22 @@
       offset_timeout_s: 2.0
       offset_yaw_rate_radps: 1.0
       pass_s: 2.0
+    recovery:
+      back_off_m: 0.3
+      clear_centre_tau_s: 3.5
+      confirm_count: 2
+      creep_m: 0.3
+      creep_speed_mps: 0.12
+      enabled: true
+      max_attempts: 3
+      progress_m: 1.0
+      stop_centre_tau_s: 1.6
+      track_memory: 2
+      track_tolerance_fraction: 0.25
+      track_tolerance_s: 0.3
+      turn_rad: 0.785
+      turn_rate_radps: 0.5
+      wait_s: 0.5
     robot:
       speed_mps: 0.5
     tau:
@@ -170,6 +186,22 @@
       offset_timeout_s: 2.0
       offset_yaw_rate_radps: 1.0
       pass_s: 2.0
+    recovery:
+      back_off_m: 0.3
+      clear_centre_tau_s: 3.5
+      confirm_count: 2
+      creep_m: 0.3
+      creep_speed_mps: 0.12
+      enabled: true
+      max_attempts: 3
+      progress_m: 1.0
+      stop_centre_tau_s: 1.6
+      track_memory: 2
+      track_tolerance_fraction: 0.25
+      track_tolerance_s: 0.3
+      turn_rad: 0.785
+      turn_rate_radps: 0.5
+      wait_s: 0.5
     robot:
       speed_mps: 0.5
     ros:
@@ -195,6 +227,8 @@
     camera:
       height_px: 480
       hfov_deg: 122.0
+      k1: 0.0
+      k2: 0.0
       mount_height_m: 0.3
       rate_hz: 60.0
       width_px: 752

@@ -112,7 +112,7 @@ NODE_NAMES: Final = ("optical_flow", "tau_computation", "controller", "combined"
 
 _PERCEPTION: Final = ("perception",)
 _TAU: Final = ("tau", "layout", "node.undistort")
-_CONTROL: Final = ("spa", "laws", "scene", "safety", "obstacle", "robot.speed_mps")
+_CONTROL: Final = ("spa", "laws", "scene", "safety", "obstacle", "recovery", "robot.speed_mps")
 
 # Configuration keys (sections or leaves) each node exposes.
 _NODE_KEYS: Final = MappingProxyType(
