@@ -86,32 +86,31 @@ class _Timer:
 def breakdown(cfg: episode.RunConfig) -> dict[str, float]:
     """CPU ms per frame of each part of run_episode, through its real code path."""
     timer = _Timer()
-    real_make = episode.make
-    real_tracker, real_controller = episode.FeatureTracker, episode.SpaController
+    real_make = episode.make_from_config
+    real_pipeline = episode.Pipeline
 
-    def make(world: Any, **options: Any) -> Any:
+    def make(world: Any, cfg: Any, **options: Any) -> Any:
         renderer = options["renderer"]  # run_episode builds it (RenderOptions from the config)
         renderer.render = timer.wrap("render", renderer.render)
-        env = real_make(world, **options)
+        env = real_make(world, cfg, **options)
         env.step = timer.wrap("env_step", env.step)  # type: ignore[method-assign]
         return env
 
-    class Tracker(real_tracker):  # type: ignore[misc,valid-type]
-        def update(self, frame: Any, stamp_s: float) -> Any:
-            return timer.wrap("track", super().update)(frame, stamp_s)
+    class Pipeline(real_pipeline):  # type: ignore[misc,valid-type]
+        # The stages as run_episode drives them: flow (tracking) and taus, then control.
+        def sense(self, frame: Any, stamp_s: float) -> Any:
+            return timer.wrap("track", super().sense)(frame, stamp_s)
 
-    class Controller(real_controller):  # type: ignore[misc,valid-type]
-        def step(self, field: Any, stamp_s: float) -> Any:
-            return timer.wrap("control", super().step)(field, stamp_s)
+        def act(self, taus: Any, stamp_s: float) -> Any:
+            return timer.wrap("control", super().act)(taus, stamp_s)
 
-    episode.make, episode.FeatureTracker, episode.SpaController = make, Tracker, Controller
+    episode.make_from_config, episode.Pipeline = make, Pipeline
     try:
         start = time.process_time()
         metrics = episode.run_episode(WORLD, seed=SEED, config=cfg)
         total = time.process_time() - start
     finally:
-        episode.make, episode.FeatureTracker = real_make, real_tracker
-        episode.SpaController = real_controller
+        episode.make_from_config, episode.Pipeline = real_make, real_pipeline
     frames = metrics.frames
     spent = timer.spent
     parts = {
