@@ -6,13 +6,17 @@ reaches the simulator and the pipeline, and that a run stays reproducible, not i
 
 from __future__ import annotations
 
+import re
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
+import pytest
 
 from taunav.config import parse_set_options, run_config
+from taunav.errors import ConfigError
 from taunav.experiments import episode as episode_module
 from taunav.experiments.episode import run_episode
+from taunav.experiments.sweep.parse import sweep_spec_from_dict
 from taunav.perception.accumulate import TauAccumulator
 from taunav.perception.intrinsics import CameraIntrinsics
 from taunav.pipeline import Pipeline
@@ -21,8 +25,6 @@ from taunav.sim.env import make_from_config
 
 if TYPE_CHECKING:
     from pathlib import Path
-
-    import pytest
 
 SHORT = {"camera.width_px": 188, "camera.height_px": 120, "sim.time_limit_s": 3.0}
 
@@ -110,3 +112,25 @@ def test_undistorted_taus_of_a_barrel_lens_match_the_pinhole_run() -> None:
     assert float(np.median(error)) < 0.04, error
     assert float(error.max()) < 0.12, error
     assert float(np.median(raw_error)) > 2.0 * float(np.median(error)), raw_error
+
+
+def test_sweeps_take_sensor_keys() -> None:
+    spec = sweep_spec_from_dict(
+        {
+            "worlds": ["corridor"],
+            "seeds": 1,
+            "config": {"sensor": {"noise_std_gray": 2}},
+            "grid": {
+                "sensor.profile": ["ideal", "indoor", "dim"],
+                "sensor.vignetting": [None, 0.1],
+            },
+        }
+    )
+    effects = [run_config(dict(task.overrides)).sensor.resolve() for task in spec.tasks()]
+    assert len(effects) == 6
+    assert {e.noise_std_gray for e in effects} == {2.0}
+    assert [e.vignetting for e in effects] == [0.0, 0.1, 0.25, 0.1, 0.4, 0.1]
+    with pytest.raises(ConfigError, match=re.escape("sensor.vignetting")):
+        sweep_spec_from_dict(
+            {"worlds": ["corridor"], "seeds": 1, "grid": {"sensor.vignetting": [0.1, 1.5]}}
+        )

@@ -205,6 +205,7 @@ class Renderer:
         self.slopes_up: FloatArray = (camera.cy_px - np.arange(height, dtype=np.float64)) / (
             camera.fy_px
         )
+        self._ray_length = np.sqrt(1.0 + self.slopes**2)
         #: Shape (H, 1), row index as float64, for per-pixel masks.
         self.row_index: FloatArray = np.arange(height, dtype=np.float64)[:, None]
         self._rows_f32 = np.arange(height, dtype=np.float32)[:, None]
@@ -260,7 +261,7 @@ class Renderer:
 
     def _column_gain(self, dirs: FloatArray, normal: FloatArray, depth: FloatArray) -> UInt8Image:
         """Shading of a vertical surface per column: uint8 gains (255 = 1), shape (W,)."""
-        length = np.sqrt(1.0 + self.slopes**2)  # |f + a l| of each column's plan ray
+        length = self._ray_length  # |f + a l| of each column's plan ray
         cos_incidence = np.abs(dirs[:, 0] * normal[:, 0] + dirs[:, 1] * normal[:, 1]) / length
         gain = self.options.shading_gain(cos_incidence, depth * length)
         return np.rint(255.0 * gain).clip(0, 255).astype(np.uint8)

@@ -6,13 +6,14 @@ gives the :class:`~taunav.config.sensor.SensorEffects` applied). All effects are
 (the renderer's image passes through unchanged, bit for bit). Shading and lens distortion happen
 in the renderer, which knows the geometry (:mod:`taunav.sim.renderer`).
 
-The order is a camera's (docs/sensor.md). The renderer's gray levels are linear scene radiance
-(shading included, distorted by the lens). The exposure integrates the scene while the robot
+The order is a camera's (docs/sensor.md). The renderer's frame is the scene's radiance (shading
+included) through the lens (distortion). The exposure integrates the scene while the robot
 moves (motion blur: the mean of renders at poses spread over the exposure) and the lens dims the
 image towards its corners (vignetting: a fixed per-pixel gain, :func:`vignetting_gain`). The
 auto-exposure gain varies from frame to frame (exposure jitter: one multiplicative gain per
-frame), the sensor adds noise (Gaussian, linear gray levels), and the result is gamma-encoded
-and quantised to uint8 (:func:`apply_sensor_effects`). A dropped frame never reaches the
+frame), the sensor adds noise (Gaussian, in gray levels), and the result is gamma-encoded (when
+``gamma`` > 1, which treats the render as linear light; the profiles keep 1) and quantised to
+uint8 (:func:`apply_sensor_effects`). A dropped frame never reaches the
 consumer; the environment then repeats the last delivered frame and flags it (see
 `taunav.sim.env`).
 
@@ -245,7 +246,7 @@ def apply_sensor_effects(
     ):
         return np.array(image, dtype=np.uint8)
     values = image.astype(np.float32)
-    if not np.all(np.isfinite(values)):
+    if image.dtype != np.uint8 and not np.all(np.isfinite(values)):
         msg = "apply_sensor_effects: the image holds NaN or inf"
         raise InputError(msg)
     if vignetting:
