@@ -251,8 +251,8 @@ def dark_centroid(row: np.ndarray) -> float:
 def test_distortion_pin_rendered_point(camera: CameraConfig, y_m: float) -> None:
     # The pillar's axis seen in the distorted frame where cv2.projectPoints puts it, within
     # 0.5 px: on the horizon row (z = camera height, y_n = 0) and on a row 60 px above it.
-    if abs(project_points(camera, AHEAD, np.array([[2.0, y_m, 0.3]]))[0][0] - 200) > 190:
-        pytest.skip("outside the frame")
+    # every case is chosen inside the frame: a change that moves one out must fail, not skip
+    assert abs(project_points(camera, AHEAD, np.array([[2.0, y_m, 0.3]]))[0][0] - 200) <= 190
     frame = Renderer(pillar_world(y_m), camera).render(AHEAD)
     zs = np.linspace(0.3, 1.9, 4001)
     axis = np.stack([np.full_like(zs, 2.0), np.full_like(zs, y_m), zs], axis=1)
