@@ -11,7 +11,6 @@ from taunav.config import RunConfig
 from taunav.control.spa import Phase
 from taunav.errors import InputError, TaunavError
 from taunav.perception.draw import annotate_frame
-from taunav.perception.intrinsics import intrinsics_from_camera_info
 from taunav.pipeline import Pipeline
 from taunav.ros.convert import (
     ImageData,
@@ -23,6 +22,7 @@ from taunav.ros.convert import (
     flow_to_wire,
 )
 from taunav.ros.nodes.common import (
+    _CameraInput,
     _check_type,
     _decode,
     _default_log,
@@ -38,15 +38,13 @@ from taunav.ros.nodes.common import (
 from taunav.ros.params import NodeOptions
 
 if TYPE_CHECKING:
-    from collections.abc import Sequence
-
     import numpy as np
     import numpy.typing as npt
 
     from taunav.control.scene import Scene
     from taunav.control.spa import ControlOutput
-    from taunav.perception.intrinsics import CameraIntrinsics
     from taunav.perception.roi import RoiLayout
+    from taunav.pipeline import TauStage
     from taunav.ros.convert import CompressedImageData
     from taunav.ros.nodes.common import LogFn
     from taunav.types import FlowField, RoiTaus
@@ -76,7 +74,7 @@ class CombinedOutput:
     accepted: bool = True
 
 
-class CombinedCore:
+class CombinedCore(_CameraInput):
     """Image in, command out, in one process (the three nodes without the middleware between).
 
     The pipeline (:class:`taunav.pipeline.Pipeline`) that ``taunav run`` drives, behind stamp
@@ -107,7 +105,7 @@ class CombinedCore:
         _check_type("CombinedCore run_config", run, RunConfig)
         self._log = log
         self._problems = _Problems(log)
-        self._intrinsics = _Intrinsics(log)
+        self._intrinsics = _Intrinsics(log, owner=self.node_name)
         self._guard = _StampGuard()
         self._watchdog = _Watchdog(log, "combined")
         self._options = NodeOptions(undistort=undistort)
@@ -136,11 +134,6 @@ class CombinedCore:
     def layout(self) -> RoiLayout:
         """The regions in use."""
         return self._pipeline.layout
-
-    @property
-    def intrinsics(self) -> CameraIntrinsics | None:
-        """The camera intrinsics, once known."""
-        return self._intrinsics.camera
 
     @property
     def mode(self) -> Scene:
@@ -184,30 +177,8 @@ class CombinedCore:
         self._size = None
         self._output = None
 
-    def set_intrinsics(self, intrinsics: CameraIntrinsics) -> None:
-        """Measure tau from the calibrated principal point (see :meth:`TauCore.set_intrinsics`).
-
-        Raises:
-            InputError: If ``intrinsics`` is not a CameraIntrinsics.
-        """
-        self._intrinsics.set(intrinsics)
-        self._pipeline.tau_stage.set_intrinsics(self._intrinsics.camera)
-
-    def on_camera_info(
-        self, *, height: int, width: int, k: Sequence[float], d: Sequence[float]
-    ) -> bool:
-        """Take the intrinsics of a sensor_msgs/CameraInfo; logs and returns False if unusable."""
-        try:
-            self.set_intrinsics(intrinsics_from_camera_info(height, width, k, d))
-        except InputError as exc:
-            self._problems.report("camera_info", f"combined: CameraInfo ignored: {exc}")
-            return False
-        return True
-
-    def principal_point_px(self, *, width: int, height: int) -> tuple[float, float]:
-        """The (cx, cy) tau is measured from for images of this size (class docstring)."""
-        self._intrinsics.principal_point(width, height)  # logs a size mismatch once
-        return self._pipeline.tau_stage.principal_point_px(width=width, height=height)
+    def _tau_stage(self) -> TauStage:
+        return self._pipeline.tau_stage
 
     def _hold(self) -> CombinedOutput:
         return CombinedOutput(

@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING, Any, Protocol, TypeAlias
 
 from taunav.config import RunConfig
 from taunav.errors import ConfigError, InputError
-from taunav.perception.intrinsics import CameraIntrinsics
+from taunav.perception.intrinsics import CameraIntrinsics, intrinsics_from_camera_info
 from taunav.ros.convert import (
     CompressedImageData,
     ImageData,
@@ -26,12 +26,12 @@ from taunav.ros.convert import (
 )
 
 if TYPE_CHECKING:
-    from collections.abc import Callable
+    from collections.abc import Callable, Sequence
 
     import numpy as np
     import numpy.typing as npt
 
-    from taunav.pipeline import TauStageOutput
+    from taunav.pipeline import TauStage, TauStageOutput
 
     #: What the cores log problems through (an adapter's logger's warn).
     LogFn: TypeAlias = Callable[[str], None]
@@ -133,8 +133,9 @@ def _check_type(name: str, value: object, kind: type) -> None:
 class _Intrinsics:
     """The principal point source of a tau-computing core: CameraInfo / YAML intrinsics."""
 
-    def __init__(self, log: LogFn) -> None:
+    def __init__(self, log: LogFn, *, owner: str) -> None:
         self._log = log
+        self.owner = owner  # the core's node name, for its log lines
         self.camera: CameraIntrinsics | None = None
         self._scaled_for: tuple[int, int] | None = None
 
@@ -164,6 +165,52 @@ class _Intrinsics:
                 f"{camera.width}x{camera.height}: principal point scaled to ({cx:.2f}, {cy:.2f}) px"
             )
         return camera.principal_point_px(width=width, height=height)
+
+
+class _CameraInput:
+    """The camera-intrinsics inputs of a tau-computing core (TauCore, CombinedCore).
+
+    The core keeps an :class:`_Intrinsics` (what was received, logged once) in
+    ``_intrinsics`` and its problems in ``_problems``, and gives its TauStage through
+    :meth:`_tau_stage`; the stage holds the intrinsics tau is measured with.
+    """
+
+    _intrinsics: _Intrinsics
+    _problems: _Problems
+
+    def _tau_stage(self) -> TauStage:
+        raise NotImplementedError
+
+    @property
+    def intrinsics(self) -> CameraIntrinsics | None:
+        """The camera intrinsics, once known."""
+        return self._intrinsics.camera
+
+    def set_intrinsics(self, intrinsics: CameraIntrinsics) -> None:
+        """Measure tau from the calibrated principal point (scaled if the images differ in size).
+
+        Raises:
+            InputError: If ``intrinsics`` is not a CameraIntrinsics.
+        """
+        self._intrinsics.set(intrinsics)
+        self._tau_stage().set_intrinsics(self._intrinsics.camera)
+
+    def on_camera_info(
+        self, *, height: int, width: int, k: Sequence[float], d: Sequence[float]
+    ) -> bool:
+        """Take the intrinsics of a sensor_msgs/CameraInfo; logs and returns False if unusable."""
+        try:
+            self.set_intrinsics(intrinsics_from_camera_info(height, width, k, d))
+        except InputError as exc:
+            text = f"{self._intrinsics.owner}: CameraInfo ignored: {exc}"
+            self._problems.report("camera_info", text)
+            return False
+        return True
+
+    def principal_point_px(self, *, width: int, height: int) -> tuple[float, float]:
+        """The (cx, cy) tau is measured from for images of this size (TauStage's rule)."""
+        self._intrinsics.principal_point(width, height)  # logs a size mismatch once
+        return self._tau_stage().principal_point_px(width=width, height=height)
 
 
 def _taus_message(out: TauStageOutput, *, height: int, width: int, frame_id: str) -> TauValuesData:

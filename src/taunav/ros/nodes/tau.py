@@ -4,13 +4,13 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Final
 
-from taunav.errors import InputError, TaunavError
-from taunav.perception.intrinsics import intrinsics_from_camera_info
+from taunav.errors import TaunavError
 from taunav.perception.roi import LayoutPreset, RoiLayout, TauFilterConfig
 from taunav.perception.tau import check_principal_point
 from taunav.pipeline import TauStage
 from taunav.ros.convert import flow_from_wire
 from taunav.ros.nodes.common import (
+    _CameraInput,
     _check_type,
     _default_log,
     _Intrinsics,
@@ -24,17 +24,14 @@ from taunav.ros.nodes.common import (
 from taunav.ros.params import NodeOptions
 
 if TYPE_CHECKING:
-    from collections.abc import Sequence
-
     from taunav.config import RunConfig
-    from taunav.perception.intrinsics import CameraIntrinsics
     from taunav.ros.convert import OpticalFlowData, TauValuesData
     from taunav.ros.nodes.common import LogFn
 
 __all__ = ["TauCore"]
 
 
-class TauCore:
+class TauCore(_CameraInput):
     """The Tau Computation node (thesis 5.2): OpticalFlow in, TauValues (per frame) out.
 
     The pipeline's :class:`~taunav.pipeline.TauStage`: each TauValues holds the thesis's
@@ -81,7 +78,7 @@ class TauCore:
         self._stage = self._make_stage(chosen)
         self._log = log
         self._problems = _Problems(log)
-        self._intrinsics = _Intrinsics(log)
+        self._intrinsics = _Intrinsics(log, owner=self.node_name)
         self._guard = _StampGuard()
 
     def _make_stage(self, layout: RoiLayout) -> TauStage:
@@ -103,11 +100,6 @@ class TauCore:
         return self._run.tau
 
     @property
-    def intrinsics(self) -> CameraIntrinsics | None:
-        """The camera intrinsics, once known."""
-        return self._intrinsics.camera
-
-    @property
     def run_config(self) -> RunConfig:
         """The configuration the node's parameters address."""
         return self._run
@@ -127,30 +119,8 @@ class TauCore:
         self._stage = self._make_stage(layout)
         self._stage.set_intrinsics(self._intrinsics.camera)
 
-    def set_intrinsics(self, intrinsics: CameraIntrinsics) -> None:
-        """Measure tau from the calibrated principal point (scaled if the images differ in size).
-
-        Raises:
-            InputError: If ``intrinsics`` is not a CameraIntrinsics.
-        """
-        self._intrinsics.set(intrinsics)
-        self._stage.set_intrinsics(self._intrinsics.camera)
-
-    def on_camera_info(
-        self, *, height: int, width: int, k: Sequence[float], d: Sequence[float]
-    ) -> bool:
-        """Take the intrinsics of a sensor_msgs/CameraInfo; logs and returns False if unusable."""
-        try:
-            self.set_intrinsics(intrinsics_from_camera_info(height, width, k, d))
-        except InputError as exc:
-            self._problems.report("camera_info", f"tau_computation: CameraInfo ignored: {exc}")
-            return False
-        return True
-
-    def principal_point_px(self, *, width: int, height: int) -> tuple[float, float]:
-        """The (cx, cy) tau is measured from for images of this size (TauStage's rule)."""
-        self._intrinsics.principal_point(width, height)  # logs a size mismatch once
-        return self._stage.principal_point_px(width=width, height=height)
+    def _tau_stage(self) -> TauStage:
+        return self._stage
 
     def on_flow(self, msg: OpticalFlowData) -> TauValuesData | None:
         """Region taus of one frame (thesis 5.2), or None for an unusable message (logged)."""
