@@ -2,7 +2,7 @@
 
 - docs/cli.md: every command, argument and option of ``taunav``, read from the argparse parsers
   that ``taunav.cli.build_parser`` builds, plus the exit statuses and examples below.
-- docs/config.md: every dotted key of ``taunav.experiments.episode.RunConfig`` with its type,
+- docs/config.md: every dotted key of ``taunav.config.RunConfig`` with its type,
   default and description, by walking the dataclass tree; descriptions come from the
   "Attributes:" section (Google style) of each configuration class's docstring.
 
@@ -30,8 +30,7 @@ from pathlib import Path
 from typing import Any
 
 from taunav.cli import COMMANDS, build_parser
-from taunav.config import config_keys
-from taunav.experiments.episode import RunConfig
+from taunav.config import RunConfig, config_keys
 
 ROOT = Path(__file__).resolve().parent.parent
 CLI_DOC = "docs/cli.md"
@@ -449,7 +448,7 @@ _CONFIG_INTRO = """\
 # Configuration reference
 
 A run is configured by one tree of frozen dataclasses,
-`taunav.experiments.episode.RunConfig`; every leaf has a dotted key (`spa.alpha_s`). The
+`taunav.config.RunConfig`; every leaf has a dotted key (`spa.alpha_s`). The
 defaults are what `taunav run` uses when nothing is set; `config.json` in a run's output folder
 holds the resolved configuration of that run.
 
@@ -499,7 +498,7 @@ def render_config() -> str:
     """The text of docs/config.md."""
     root = RunConfig()
     out = [
-        _GENERATED.format(source="taunav.experiments.episode.RunConfig"),
+        _GENERATED.format(source="taunav.config.RunConfig"),
         "",
         _CONFIG_INTRO.rstrip("\n"),
         "",

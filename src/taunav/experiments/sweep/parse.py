@@ -22,7 +22,7 @@ A spec is a YAML mapping (see ``examples/sweeps/README.md``)::
         laws.km: {log_uniform: [0.005, 0.2]}
         robot.model: {choice: [unicycle, skid-steer]}
 
-Sweep keys are the configuration keys of :class:`~taunav.experiments.episode.RunConfig`
+Sweep keys are the configuration keys of :class:`~taunav.config.RunConfig`
 (``taunav.config.config_keys``) plus ``world.p``. A family entry's list-valued parameters are
 expanded into one world per combination; its parameters become ``world.<name>`` columns.
 ``world.p`` applied to a family sets its ``p`` (giving both is an error); applied to a bundled
