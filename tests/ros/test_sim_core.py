@@ -10,23 +10,31 @@ from typing import Any
 import numpy as np
 import pytest
 
-from taunav.config import run_config
+from taunav.config import RunConfig, run_config
 from taunav.errors import ConfigError
 from taunav.ros.convert import TwistData, image_to_array
 from taunav.ros.options import SIM_OPTIONS, SimOnDone, SimOptions, apply_options
 from taunav.ros.sim_core import RESET_GAP_S, SIM_TOPICS, SimCore, SimFrame, SimLoop
+from taunav.sim.env import make_from_config
 
 WIDTH, HEIGHT, RATE_HZ = 188, 120, 30.0
 PERIOD_S = 1.0 / RATE_HZ
 GO = TwistData(linear_x=0.5, angular_z=0.0)
 
 
-def core(*, time_limit_s: float = 0.0, **options: Any) -> SimCore:
-    run = run_config({
+def config(keys: dict[str, Any] | None = None) -> RunConfig:
+    """The tests' run configuration (a small 30 Hz camera), with dotted ``keys`` set."""
+    return run_config({
         "camera.width_px": WIDTH, "camera.height_px": HEIGHT, "camera.rate_hz": RATE_HZ,
-        "sim.time_limit_s": time_limit_s,
+        "sim.time_limit_s": 0.0, **(keys or {}),
     })  # fmt: skip
-    return SimCore(options=SimOptions(**options), run_config=run)
+
+
+def core(
+    *, time_limit_s: float = 0.0, run: dict[str, Any] | None = None, **options: Any
+) -> SimCore:
+    cfg = config({"sim.time_limit_s": time_limit_s, **(run or {})})
+    return SimCore(options=SimOptions(**options), run_config=cfg)
 
 
 def frame_at(sim: SimCore, now_s: float) -> SimFrame:
@@ -208,6 +216,44 @@ def test_the_same_seed_and_commands_give_the_same_frames() -> None:
         assert x.odometry == y.odometry
         assert x.image == y.image
     assert a[0].odometry.pose != other[0].odometry.pose  # start noise
+
+
+def test_the_sensor_section_acts_as_in_taunav_run() -> None:
+    # sensor.profile=indoor: noise, gain jitter, blur, shading, vignetting, drops (docs/sensor.md).
+    def images(seed: int, profile: str) -> list[np.ndarray]:
+        sim = core(seed=seed, run={"sensor.profile": profile})
+        frames = drive(sim, frames=4, command=TwistData(linear_x=0.4, angular_z=0.0))
+        return [image_to_array(f.image) for f in frames]
+
+    ideal, indoor, again = images(3, "ideal"), images(3, "indoor"), images(3, "indoor")
+    for clean, real, repeat in zip(ideal, indoor, again, strict=True):
+        assert not np.array_equal(clean, real)  # every frame: the noise alone sees to that
+        np.testing.assert_array_equal(real, repeat)  # same seed, same frames, bit for bit
+    # The builder is taunav run's: its reset frame for the same seed is the node's first frame.
+    env = make_from_config("corridor", config({"sensor.profile": "indoor"}))
+    obs, _ = env.reset(seed=3)
+    np.testing.assert_array_equal(indoor[0], obs)
+    # An override of one number reaches the sensor too (noise off: a different frame).
+    quiet = core(seed=3, run={"sensor.profile": "indoor", "sensor.noise_std_gray": 0.0})
+    assert not np.array_equal(image_to_array(frame_at(quiet, 0.0).image), indoor[0])
+
+
+def test_camera_info_carries_the_lens_of_the_camera_model() -> None:
+    # k2 = 0.05 keeps 9 k1^2 - 20 k2 < 0: the model never folds over (config/camera.py).
+    k1, k2 = -0.2, 0.05
+    sim = core(run={"camera.k1": k1, "camera.k2": k2})
+    first = frame_at(sim, 0.0)
+    info = first.camera_info
+    assert info.distortion_model == "plumb_bob"
+    assert info.d == (k1, k2, 0.0, 0.0, 0.0)  # plumb_bob: k1, k2, p1, p2, k3
+    # fx = fy = (W / 2) / tan(hfov / 2), hfov 122 deg; principal point ((W-1)/2, (H-1)/2).
+    f = 0.5 * WIDTH / math.tan(math.radians(122.0) / 2.0)
+    expected = (f, 0.0, (WIDTH - 1) / 2, 0.0, f, (HEIGHT - 1) / 2, 0.0, 0.0, 1.0)
+    assert info.k == pytest.approx(expected, rel=1e-12)
+    assert frame_at(core(), 0.0).camera_info.d == (0.0,) * 5  # an ideal lens
+    # The frames go through the lens: not the pinhole render of the same pose.
+    straight = image_to_array(frame_at(core(), 0.0).image)
+    assert not np.array_equal(image_to_array(first.image), straight)
 
 
 def test_the_loop_publishes_in_lockstep_until_the_episode_ends() -> None:

@@ -12,7 +12,7 @@ descriptions cannot drift apart:
   the configuration keys), ROS 1 as the private ``~<name>``.
 - :class:`SimOptions`: the simulator node's options, with the same names in both adapters
   (``world``, ``lockstep``, ...; ROS 1 ``~world``), plus the run-configuration sections it
-  reads (:data:`SIM_CONFIG_SECTIONS`: ``camera.*``, ``robot.*``, ``sim.*``).
+  reads (:data:`SIM_CONFIG_SECTIONS`: ``camera.*``, ``robot.*``, ``sim.*``, ``sensor.*``).
 
 Nothing here imports the simulator or a middleware: the robot-side nodes read these tables too.
 """
@@ -216,8 +216,10 @@ class SimOptions:
 #: Every simulator-node option by name.
 SIM_OPTIONS: Final = MappingProxyType({s.name: s for s in option_table(SimOptions)})
 
-#: Run-configuration sections the simulator node reads (its parameters ``camera.width_px``, ...).
-SIM_CONFIG_SECTIONS: Final = ("camera", "robot", "sim")
+#: Run-configuration sections the simulator node reads (its parameters ``camera.width_px``,
+#: ``sensor.profile``, ...), the ones :func:`taunav.sim.env.make_from_config` builds a run's
+#: environment from.
+SIM_CONFIG_SECTIONS: Final = ("camera", "robot", "sim", "sensor")
 
 
 def sim_config_specs() -> tuple[ParamSpec, ...]:

@@ -1,8 +1,11 @@
 """taunav's simulator as a ROS robot, without the middleware: the core of both sim nodes.
 
-:class:`SimCore` owns the :class:`~taunav.sim.env.NavEnv` (``taunav.sim.make`` with the run
-configuration's ``camera``, ``robot`` and ``sim`` sections) and makes every decision of the
-ROS 1 and ROS 2 simulator nodes, on an explicit wall clock (``now_s``, any monotonic seconds):
+:class:`SimCore` owns the :class:`~taunav.sim.env.NavEnv`, built from the run configuration's
+``camera``, ``robot``, ``sim`` and ``sensor`` sections by
+:func:`taunav.sim.env.make_from_config`, the builder ``taunav run`` uses (so ``sensor.profile``,
+its overrides and the lens ``camera.k1``/``camera.k2`` act here exactly as they do there), and
+makes every decision of the ROS 1 and ROS 2 simulator nodes, on an explicit wall clock
+(``now_s``, any monotonic seconds):
 
 - pacing: in lock-step (``SimOptions.lockstep``) the next frame is rendered as soon as a
   cmd_vel answered the last one, or ``lockstep_timeout_s`` after it (counted as a timeout); in
@@ -15,8 +18,10 @@ ROS 1 and ROS 2 simulator nodes, on an explicit wall clock (``now_s``, any monot
   seed + 1, its clock one second after the last frame (simulated time never goes back, and
   the perception cores see the jump as a restart);
 - what to publish per frame (:class:`SimFrame`): /clock, the image
-  (:class:`~taunav.ros.convert.ImageData`, mono8), its camera info (the simulated pinhole) and
-  the ground-truth odometry, all at the frame's simulated stamp.
+  (:class:`~taunav.ros.convert.ImageData`, mono8), its camera info (the simulated camera's
+  calibration: K, and plumb_bob ``d`` = (k1, k2, 0, 0, 0) from ``camera.k1``, ``camera.k2``, so
+  robot-side nodes undistort as they would a real camera's) and the ground-truth odometry, all
+  at the frame's simulated stamp.
 
 :class:`SimLoop` runs a core on the real clock with a condition variable (the adapters give it
 their publish function and their "peers connected" and "still running" checks), so the ROS 1
@@ -38,16 +43,15 @@ import threading
 import time
 from dataclasses import asdict, dataclass
 from types import MappingProxyType
-from typing import TYPE_CHECKING, Final
+from typing import TYPE_CHECKING, ClassVar, Final
 
 from taunav.config import RunConfig
 from taunav.perception.intrinsics import CameraIntrinsics
 from taunav.ros.convert import ImageData, TwistData, array_to_image
 from taunav.ros.core import TOPICS
 from taunav.ros.options import SimOnDone, SimOptions
-from taunav.sim.env import make
-from taunav.sim.renderer import Renderer, RenderOptions
-from taunav.sim.world import load_world
+from taunav.sim.camera import camera_intrinsics
+from taunav.sim.env import make_from_config
 from taunav.types import Command, Pose2D
 
 if TYPE_CHECKING:
@@ -89,13 +93,17 @@ def _default_log(text: str) -> None:
 
 @dataclass(frozen=True)
 class CameraInfoData:
-    """A sensor_msgs/CameraInfo of an ideal pinhole camera (plumb_bob, no distortion).
+    """A sensor_msgs/CameraInfo of the simulated camera (plumb_bob model).
 
     Attributes:
         stamp_s: Header stamp, simulated seconds.
         frame_id: Header frame.
-        intrinsics: Size, focal lengths and principal point, pixels (no distortion).
+        intrinsics: Size, focal lengths, principal point (pixels) and the lens's distortion
+            (k1, k2, 0, 0) of the run configuration's camera.
     """
+
+    #: The distortion model of :attr:`d` (OpenCV's radial-tangential, as ROS names it).
+    distortion_model: ClassVar[str] = "plumb_bob"
 
     stamp_s: float
     frame_id: str
@@ -105,6 +113,12 @@ class CameraInfoData:
     def k(self) -> tuple[float, ...]:
         """The 3x3 intrinsic matrix, row-major."""
         return tuple(float(v) for v in self.intrinsics.camera_matrix().ravel())
+
+    @property
+    def d(self) -> tuple[float, ...]:
+        """The plumb_bob coefficients (k1, k2, p1, p2, k3): the camera's k1, k2, then zeros."""
+        given = tuple(float(v) for v in self.intrinsics.distortion)
+        return (*given, 0.0, 0.0, 0.0, 0.0, 0.0)[:5]
 
     @property
     def p(self) -> tuple[float, ...]:
@@ -239,8 +253,8 @@ class SimCore:
 
     Args:
         options: The node's options; default :class:`~taunav.ros.options.SimOptions()`.
-        run_config: Its ``camera``, ``robot`` and ``sim`` sections build the environment;
-            default :class:`RunConfig()`.
+        run_config: Its ``camera``, ``robot``, ``sim`` and ``sensor`` sections build the
+            environment (:func:`~taunav.sim.env.make_from_config`); default :class:`RunConfig()`.
 
     Raises:
         ConfigError: If an option is out of range.
@@ -253,19 +267,10 @@ class SimCore:
     ) -> None:
         self._options = SimOptions() if options is None else options
         self._run = RunConfig() if run_config is None else run_config
-        run = self._run
-        world = load_world(self._options.world)
-        renderer = Renderer(world, run.camera, options=RenderOptions(mip_filter=run.sim.mip_filter))
-        self._env: NavEnv = make(
-            world, camera=run.camera, robot=run.robot, physics_hz=run.sim.physics_hz,
-            time_limit_s=run.sim.time_limit_s or None, renderer=renderer,
-        )  # fmt: skip
-        self._frame_period_s = 1.0 / run.camera.rate_hz
-        camera = self._env.camera
-        self._intrinsics = CameraIntrinsics(
-            width=camera.width_px, height=camera.height_px, fx=camera.fx_px, fy=camera.fy_px,
-            cx=camera.cx_px, cy=camera.cy_px,
-        )  # fmt: skip
+        # The one builder of `taunav run`: sensor effects, shading and lens as a run has them.
+        self._env: NavEnv = make_from_config(self._options.world, self._run)
+        self._frame_period_s = 1.0 / self._run.camera.rate_hz
+        self._intrinsics: CameraIntrinsics = camera_intrinsics(self._env.camera)
         self._seed = self._options.seed
         self._obs, self._info = self._env.reset(seed=self._seed)
         self._start = self._info["pose"]

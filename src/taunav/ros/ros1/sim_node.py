@@ -187,8 +187,8 @@ class SimNode:
         msg = self._api.camera_info()
         _set_header(self._api, msg.header, stamp_s=info.stamp_s, frame_id=info.frame_id)
         msg.width, msg.height = info.intrinsics.width, info.intrinsics.height
-        msg.distortion_model = "plumb_bob"
-        msg.D = [0.0] * 5
+        msg.distortion_model = info.distortion_model
+        msg.D = list(info.d)
         msg.K = list(info.k)
         msg.R = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
         msg.P = list(info.p)

@@ -28,6 +28,8 @@ from taunav.ros.convert import (
 )
 
 if TYPE_CHECKING:
+    from collections.abc import Sequence
+
     import numpy.typing as npt
 
     from taunav.ros.ros2.runtime import Ros2
@@ -219,13 +221,17 @@ def camera_info_msg(
     fy: float,
     cx: float,
     cy: float,
+    d: Sequence[float] = (0.0, 0.0, 0.0, 0.0, 0.0),
 ) -> Any:
-    """A sensor_msgs/CameraInfo of an ideal pinhole camera (plumb_bob, no distortion)."""
+    """A sensor_msgs/CameraInfo of a pinhole camera, plumb_bob ``d`` = (k1, k2, p1, p2, k3).
+
+    The default ``d`` is an ideal lens (no distortion).
+    """
     msg = ros.CameraInfo()
     _fill_header(msg, stamp_s, frame_id)
     msg.width, msg.height = int(width), int(height)
     msg.distortion_model = "plumb_bob"
-    msg.d = [0.0] * 5
+    msg.d = [float(v) for v in d]
     msg.k = [float(fx), 0.0, float(cx), 0.0, float(fy), float(cy), 0.0, 0.0, 1.0]
     msg.r = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
     msg.p = [float(fx), 0.0, float(cx), 0.0, 0.0, float(fy), float(cy), 0.0, 0.0, 0.0, 1.0, 0.0]

@@ -186,6 +186,7 @@ class SimNode:
         self._camera_info.publish(camera_info_msg(
             ros, stamp_s=info.stamp_s, frame_id=info.frame_id, width=pinhole.width,
             height=pinhole.height, fx=pinhole.fx, fy=pinhole.fy, cx=pinhole.cx, cy=pinhole.cy,
+            d=info.d,
         ))  # fmt: skip
         self._images.publish(image_to_msg(ros, frame.image))
         odom = frame.odometry
