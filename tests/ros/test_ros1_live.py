@@ -605,16 +605,13 @@ def test_sim_paces_itself_and_resets_with_a_clock_that_never_goes_back(graph: Ro
     clock = rospy.Subscriber(
         "/clock", Clock, lambda m: clocks.append(m.clock.to_sec()), queue_size=1000
     )
+    launched_s = time.monotonic()
     sim = graph.node(
         "sim", f"__ns:={ns}", "_real_time_factor:=4.0", "_on_done:=reset", "_sim/time_limit_s:=1.0",
         f"_camera/width_px:={WIDTH}", f"_camera/height_px:={HEIGHT}", f"_camera/rate_hz:={RATE_HZ}",
     )  # fmt: skip
     try:
         wait_until(graph, lambda: len(episodes) >= 2, timeout_s=30, what="two 1 s episodes")
-        started = time.monotonic()
-        frames_before = len(images.snapshot())
-        time.sleep(0.5)
-        rate_hz = (len(images.snapshot()) - frames_before) / (time.monotonic() - started)
     finally:
         images.close()
         odom.close()
@@ -634,9 +631,25 @@ def test_sim_paces_itself_and_resets_with_a_clock_that_never_goes_back(graph: Ro
     # Episode k + 1 starts 1 s after episode k ended: the clock only moves forwards.
     assert all(b >= a for a, b in itertools.pairwise(clocks))
     assert max(clocks) > 2.0
-    # 4x real time is 120 frames/s; a loaded 2-core machine may not keep up, but it is well
-    # above the 30 frames/s of real time.
-    assert rate_hz > 45.0
+    # Real time, not lock-step: nobody answers a frame, yet they come in order, each on the
+    # episode's grid of frame periods (episode k + 1 starts RESET_GAP_S = 1 s, 30 periods,
+    # after k ended).
+    # No rate is asserted (a loaded machine is slow; the pacing itself is pinned on an explicit
+    # clock in test_sim_core.py); a publisher queue may drop a frame, so gaps of whole periods
+    # are allowed.
+    frames = images.snapshot()
+    stamps = [_stamp_s(m) for m in frames]
+    steps = [round((b - a) * RATE_HZ, 6) for a, b in itertools.pairwise(stamps)]
+    assert all(s >= 1.0 and s == int(s) for s in steps), steps  # the reset gap is 30 periods
+    assert steps.count(30.0) >= 1  # and there was one
+    # One-sided pacing, which load can only make easier: at 4x real time frame n is due no
+    # sooner than n / (4 * 30) s after the node was launched (give or take the one frame of
+    # catching up SimCore allows), so no more frames can have arrived than that by then.
+    with images._lock:
+        wall_s = list(images.wall_s)
+    assert all(
+        n <= (arrived_s - launched_s) * 4.0 * RATE_HZ + 2 for n, arrived_s in enumerate(wall_s)
+    )
 
 
 def test_closed_loop_sim_drives_down_the_corridor(graph: Ros1Graph, tmp_path: Path) -> None:
