@@ -453,7 +453,11 @@ def test_combined_node_in_a_namespace_with_padded_bgr_frames(
     graph: Ros1Graph, msgs: Any, frames: list[np.ndarray]
 ) -> None:
     ns = "/robot2"
-    combined = graph.node("combined", f"__ns:={ns}")
+    # The flow is not asked for (ros.publish_flow false): it is not published, as in ROS 2.
+    combined = graph.node(
+        "combined", f"__ns:={ns}", "_ros/publish_debug_image:=true", "_ros/publish_taus:=true"
+    )
+    flows = Listener(f"{ns}/optical_flow", msgs.optical_flow)
     cmd = Listener(f"{ns}/jackal_velocity_controller/cmd_vel", Twist)
     debug = Listener(f"{ns}/taunav/debug_image", Image)
     taus = Listener(f"{ns}/tau_values", msgs.tau_values)
@@ -487,15 +491,17 @@ def test_combined_node_in_a_namespace_with_padded_bgr_frames(
         assert any(v > 0 for v in speeds)
         values = np.array([[t.tau_fl, t.tau_fr] for t in taus.snapshot()])
         assert (values > 0).mean() > 0.8
+        assert flows.snapshot() == []
         assert combined.alive()
     finally:
-        for listener in (cmd, debug, taus):
+        for listener in (cmd, debug, taus, flows):
             listener.close()
 
 
 def test_flow_node_reads_compressed_images(
     graph: Ros1Graph, msgs: Any, frames: list[np.ndarray]
 ) -> None:
+    # The old spelling (before ~ros/image_transport) still works for a release, with a warning.
     node = graph.node(
         "flow", "__name:=flow_jpeg", "_image_transport:=compressed",
         "/front/image_raw:=/jpeg_cam/image", "/optical_flow:=/jpeg_cam/flow",
@@ -524,6 +530,9 @@ def test_flow_node_reads_compressed_images(
         assert all(
             (f.width, f.height) == (WIDTH, HEIGHT) and len(f.x) > 0 for f in flows.snapshot()
         )
+        assert "~image_transport is deprecated" in node.log()
+        assert "use ~ros/image_transport" in node.log()
+        assert rospy.get_param("/flow_jpeg/ros/image_transport") == "compressed"
     finally:
         flows.close()
         publisher.unregister()
@@ -718,7 +727,7 @@ def test_same_recorded_frames_give_run_and_replay_s_commands(
     expected = after_first_flow(pipeline_commands(recorded))
     assert after_first_flow(replay_commands(bag, tmp_path / "replay")) == expected
     ns = f"/same_{kind}"
-    quiet = "_tick_hz:=1.0"  # the safety timer only repeats stops before the first flow
+    quiet = "_ros/tick_hz:=1.0"  # the safety timer only repeats stops before the first flow
     if kind == "combined":
         graph.node("combined", f"__ns:={ns}", quiet)
     else:

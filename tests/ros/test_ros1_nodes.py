@@ -24,7 +24,7 @@ from taunav.ros.core import (  # only after the rospy check
     image_to_array,
     taus_from_wire,
 )
-from taunav.ros.ros1 import nodes
+from taunav.ros.ros1 import messages, nodes, runtime
 
 pytestmark = pytest.mark.ros1
 
@@ -33,7 +33,7 @@ pytestmark = pytest.mark.ros1
 def api(tmp_path_factory: pytest.TempPathFactory) -> Any:
     with pytest.MonkeyPatch.context() as patch:
         patch.setenv("TAUNAV_ROS1_MSG_CACHE", str(tmp_path_factory.mktemp("msg-cache")))
-        return nodes._load_api()
+        return runtime.load_api()
 
 
 def _wire(msg: Any, cls: Any) -> Any:
@@ -48,7 +48,7 @@ def test_a_padded_image_survives_the_wire_pixel_for_pixel(api: Any) -> None:
     frame = rng.integers(0, 256, size=(6, 5), dtype=np.uint8)
     # 5 pixels a row padded to 8 bytes: what a camera driver with 8-byte row alignment sends.
     data = array_to_image(frame, stamp_s=1234.25, frame_id="cam", step=8)
-    msg = _wire(nodes._image_to_ros(api, data), api.image)
+    msg = _wire(messages.image_to_ros(api, data), api.image)
     assert (msg.width, msg.height, msg.step, len(msg.data)) == (5, 6, 8, 48)
     back = nodes.image_from_ros(msg)
     assert back == data
@@ -58,7 +58,7 @@ def test_a_padded_image_survives_the_wire_pixel_for_pixel(api: Any) -> None:
 def test_stamps_cross_the_wire_to_the_nanosecond(api: Any) -> None:
     # 1234 s + 1 ns: float seconds hold it (2^-52 * 1234 ~ 3e-13 s), so does (secs, nsecs).
     data = TauValuesData(1234.000000001, "cam", 120, 188, 1.0, 2.0, 3.0, 4.0, 5.0)
-    msg = _wire(nodes._taus_to_ros(api, data), api.tau_values)
+    msg = _wire(messages.taus_to_ros(api, data), api.tau_values)
     assert (msg.header.stamp.secs, msg.header.stamp.nsecs) == (1234, 1)
     assert nodes.taus_from_ros(msg).stamp_s == 1234.000000001
 
@@ -67,7 +67,7 @@ def test_flow_round_trip_keeps_float32_arrays_exactly(api: Any) -> None:
     rng = np.random.default_rng(2)
     x, y, vx, vy = (rng.normal(100.0, 30.0, size=11).astype(np.float32) for _ in range(4))
     data = OpticalFlowData(5.5, "cam", 480, 752, 1 / 60, x, y, vx, vy)
-    msg = _wire(nodes._flow_to_ros(api, data), api.optical_flow)
+    msg = _wire(messages.flow_to_ros(api, data), api.optical_flow)
     back = nodes.flow_from_ros(msg)
     assert (back.stamp_s, back.frame_id, back.height, back.width) == (5.5, "cam", 480, 752)
     assert back.dt == pytest.approx(1 / 60, rel=1e-7)  # a float32 on the wire
@@ -78,7 +78,7 @@ def test_flow_round_trip_keeps_float32_arrays_exactly(api: Any) -> None:
 def test_missing_regions_stay_minus_one_on_the_wire_and_nan_after(api: Any) -> None:
     data = TauValuesData(1.0, "", 120, 188, tau_fl=-1.0, tau_fr=2.5, tau_l=-1.0, tau_r=1.25,
                          tau_c=-1.0)  # fmt: skip
-    msg = _wire(nodes._taus_to_ros(api, data), api.tau_values)
+    msg = _wire(messages.taus_to_ros(api, data), api.tau_values)
     assert (msg.tau_fl, msg.tau_l, msg.tau_c) == (-1.0, -1.0, -1.0)
     taus = taus_from_wire(nodes.taus_from_ros(msg))
     assert math.isnan(taus.far_left)
@@ -87,7 +87,7 @@ def test_missing_regions_stay_minus_one_on_the_wire_and_nan_after(api: Any) -> N
 
 
 def test_twist_carries_speed_and_yaw_rate_and_nothing_else(api: Any) -> None:
-    msg = _wire(nodes._twist_to_ros(api, TwistData(0.5, -0.25)), api.twist)
+    msg = _wire(messages.twist_to_ros(api, TwistData(0.5, -0.25)), api.twist)
     assert (msg.linear.x, msg.angular.z) == (0.5, -0.25)
     assert (msg.linear.y, msg.linear.z, msg.angular.x, msg.angular.y) == (0.0, 0.0, 0.0, 0.0)
 
@@ -100,7 +100,7 @@ def test_compressed_image_fields_are_copied(api: Any) -> None:
 
 
 def test_an_image_with_a_broken_field_is_a_clean_error_not_a_crash(api: Any) -> None:
-    msg = nodes._image_to_ros(api, array_to_image(np.zeros((2, 2), np.uint8), stamp_s=1.0))
+    msg = messages.image_to_ros(api, array_to_image(np.zeros((2, 2), np.uint8), stamp_s=1.0))
     msg.height = "two"
     with pytest.raises(nodes.InputError, match=r"ImageData\.height"):
         nodes.image_from_ros(msg)
@@ -119,10 +119,10 @@ def test_the_image_input_drops_an_unreadable_message_with_one_warning(api: Any) 
         image = compressed_image = None
 
     source = nodes._ImageInput(Api(), nodes.ImageTransport.RAW, received.append, warnings.append)
-    broken = nodes._image_to_ros(api, array_to_image(np.zeros((2, 2), np.uint8), stamp_s=1.0))
+    broken = messages.image_to_ros(api, array_to_image(np.zeros((2, 2), np.uint8), stamp_s=1.0))
     broken.step = None
     source._on_raw(broken)
-    source._on_raw(nodes._image_to_ros(api, array_to_image(np.ones((2, 2), np.uint8), stamp_s=2)))
+    source._on_raw(messages.image_to_ros(api, array_to_image(np.ones((2, 2), np.uint8), stamp_s=2)))
     assert len(warnings) == 1
     assert "image dropped" in warnings[0]
     assert [d.stamp_s for d in received] == [2.0]

@@ -17,7 +17,7 @@ import yaml
 from taunav.ros.core import NODE_PARAMETERS
 from taunav.ros.msgdefs import MSG_NAMES, msg_text
 from taunav.ros.options import SIM_OPTIONS, SimOnDone
-from taunav.ros.ros1 import nodes
+from taunav.ros.ros1 import nodes, runtime
 
 ROOT = Path(__file__).resolve().parents[2]
 ROS1 = ROOT / "ros1"
@@ -59,7 +59,7 @@ def test_defaults_file_changes_nothing_it_only_spells_out_the_defaults() -> None
 @pytest.mark.parametrize("node", [n for n in nodes.Node if n is not nodes.Node.SIM])
 def test_defaults_file_values_have_the_parameter_types(node: nodes.Node) -> None:
     section = yaml.safe_load(DEFAULTS.read_text(encoding="utf-8"))[nodes.NODE_NAMES[node]]
-    for spec in NODE_PARAMETERS[nodes._CORE_NAMES[node]]:
+    for spec in NODE_PARAMETERS[runtime.CORE_NAMES[node]]:
         try:
             value = _lookup(section, spec.name)
         except KeyError:
@@ -173,7 +173,7 @@ class _Logger:
 
 def test_warnings_are_throttled_per_kind_not_per_call_site() -> None:
     logger = _Logger()
-    warn = nodes._Warner(logger, period_s=60.0)
+    warn = runtime.Warner(logger, period_s=60.0)
     for k in range(5):
         warn(f"image dropped: stamp {k}.5 s is not after the previous one")
     warn("camera_info ignored: all zero")
@@ -181,7 +181,7 @@ def test_warnings_are_throttled_per_kind_not_per_call_site() -> None:
         "image dropped: stamp 0.5 s is not after the previous one",
         "camera_info ignored: all zero",
     ]
-    fast = nodes._Warner(logger, period_s=0.0)
+    fast = runtime.Warner(logger, period_s=0.0)
     fast("a 1")
     fast("a 2")
     assert logger.lines[-2:] == ["a 1", "a 2"]

@@ -1,9 +1,9 @@
 # Private parameters of the taunav ROS 1 nodes, with their defaults (the launch file loads this;
-# copy it, edit, and pass config:=your.yaml). Keys are taunav's configuration keys with "/" for
-# "." (spa.alpha_s -> spa/alpha_s); a commented key is unset by default (the mode's default).
+# copy it, edit, and pass config:=your.yaml). Keys are the ROS 2 nodes' parameter names with "/"
+# for "." (spa.alpha_s -> spa/alpha_s, ros.tick_hz -> ros/tick_hz); a commented key is unset by
+# default (the mode's default).
 # Generated from the code: python -m taunav.ros.ros1.nodes --defaults (a test checks they agree).
 taunav_flow:
-  image_transport: raw  # raw (sensor_msgs/Image) or compressed (CompressedImage on <image topic>/compressed). Read at start.
   perception:
     detector: orb  # ORB (default, thesis), FAST or SHI_TOMASI.
     fast_threshold: 20  # FAST (and ORB's internal FAST) intensity threshold, 1-254.
@@ -21,10 +21,14 @@ taunav_flow:
     redetect_fraction: 0.5  # TRACKED: re-detect a strip when it holds fewer tracks than this fraction of its budget; in (0, 1].
     redetect_interval_frames: 10  # TRACKED: a strip below redetect_fraction of its budget that still holds at least redetect_fraction of the tracks its last detection left it with (the texture there cannot fill the budget) is topped up only every this many frames; 1 = on every frame it is low. Sparse textures (the thesis's p = 0.05 walls) keep every strip below half its budget, and detecting there on every frame costs a full detector pass for a handful of new features.
     shi_tomasi_quality: 0.01  # SHI_TOMASI qualityLevel, in (0, 1).
+  ros:
+    image_transport: raw  # raw (sensor_msgs/Image) or compressed (CompressedImage on <image topic>/compressed). Read at start.
 taunav_tau:
   layout: reference  # Region layout preset.
   node:
     undistort: false  # Undistort feature positions with the camera's distortion coefficients (CameraInfo d or the calibration YAML) before tau (tau_computation, combined).
+  ros:
+    use_camera_info: true  # Take the principal point from sensor_msgs/CameraInfo when published.
   tau:
     early_trim_fraction: 0.3  # Trim fraction of the early samples, in [0, 0.5).
     early_window_s: 0.0  # Samples whose frame stamp lies less than this after the first frame of the window are trimmed with early_trim_fraction instead (thesis 5.2: taus at the start of the sense phase still carry rotation). 0 disables it. >= 0.
@@ -32,8 +36,6 @@ taunav_tau:
     min_count: 10  # A region needs at least this many samples left after trimming, else its tau is missing (NaN). >= 1.
     trim_fraction: 0.15  # Fraction of the sorted samples dropped at each end: int(f * n) values at the low and at the high end (Listing 5.1). In [0, 0.5).
 taunav_controller:
-  layout: reference  # Region layout preset.
-  tick_hz: 10.0  # Rate of the safety timer of the controller and combined nodes (it stops the robot when perception stops arriving), Hz, in [1, 1000].
   laws:
     c_max_s: 20.0  # Upper clamp of a TAU_AT_SWITCH set-point, seconds, >= c_min_s.
     c_min_s: 0.3  # Lower clamp of a TAU_AT_SWITCH set-point, seconds, > 0.
@@ -47,6 +49,7 @@ taunav_controller:
     reference_speed_mps: 0.5  # Speed the gains, the yaw-rate saturation and the set-point are given for, m/s, >= 0; 0 = use them as given at any speed. At a commanded speed v, at_speed multiplies kf, km, kf_turn, km_turn, k_single_wall, yaw_rate_max_radps (and the obstacle offset's rate and gain) by v / v_ref and divides c_single_wall_s and the scene's imbalance thresholds by it. Why linear in v: a tau difference is a distance difference over v, so u = k (tau_a - tau_b) turns k / v per metre of imbalance; with alpha and beta fixed in seconds, the heading correction each Sense-Perceive-Act cycle makes for a given heading error is then the same at every speed, and so are the turning radius at saturation (0.5 m) and the Single Wall distance. Without it the default gains limit-cycled at 0.3 m/s (saturated +-1 rad/s on alternate cycles) and turned too late at 1 m/s.
     speed_max_mps: 2.0  # Forward speed saturation, m/s, >= 0 (Jackal: 2 m/s).
     yaw_rate_max_radps: 1.0  # Yaw rate saturation, rad/s, > 0 (reference: 1 rad/s).
+  layout: reference  # Region layout preset.
   obstacle:
     default_side: left  # Side to offset to when the side taus do not tell which has more room.
     emergency_centre_tau_s: 0.6  # Obstacle with a centre tau at or below this: stop, and the recovery takes over (recovery.*; latched until reset when it is off); the robot never creeps towards a surface this close, seconds, >= 0.
@@ -79,6 +82,9 @@ taunav_controller:
     wait_s: 0.5  # Standing still after a stop before recovering, seconds, >= 0.
   robot:
     speed_mps: 0.5  # Cruising forward speed the controller commands (thesis ch. 3: 0.5 m/s), in [0, max_speed_mps].
+  ros:
+    cmd_vel_stamped: false  # Publish geometry_msgs/TwistStamped instead of Twist (stamped with the node's clock, frame base_link), as Clearpath's ROS 2 Jazzy robots take on cmd_vel. Read at start.
+    tick_hz: 10.0  # Rate of the safety timer of the controller and combined nodes (it stops the robot when perception stops arriving), Hz, in [1, 1000].
   safety:
     clock_reset_s: 1.0  # A stamp this many seconds or more before the previous one is a clock restart (replay loop, simulator reset): the controller resets and starts over. Smaller backward steps and repeated stamps are ignored. Seconds, > 0.
     lost_timeout_s: 1.5  # Seconds since the last perceive step that saw a usable scene (not lost) after which, once a later perceive step has failed (or, in continuous mode, a frame came without flow), the command is zero speed and the recovery takes over (recovery.*), > 0. Perception that keeps succeeding never stops the robot, however long a cycle is.
@@ -105,9 +111,6 @@ taunav_controller:
     min_count: 10  # A region needs at least this many samples left after trimming, else its tau is missing (NaN). >= 1.
     trim_fraction: 0.15  # Fraction of the sorted samples dropped at each end: int(f * n) values at the low and at the high end (Listing 5.1). In [0, 0.5).
 taunav_combined:
-  image_transport: raw  # raw (sensor_msgs/Image) or compressed (CompressedImage on <image topic>/compressed). Read at start.
-  layout: reference  # Region layout preset.
-  tick_hz: 10.0  # Rate of the safety timer of the controller and combined nodes (it stops the robot when perception stops arriving), Hz, in [1, 1000].
   laws:
     c_max_s: 20.0  # Upper clamp of a TAU_AT_SWITCH set-point, seconds, >= c_min_s.
     c_min_s: 0.3  # Lower clamp of a TAU_AT_SWITCH set-point, seconds, > 0.
@@ -121,6 +124,7 @@ taunav_combined:
     reference_speed_mps: 0.5  # Speed the gains, the yaw-rate saturation and the set-point are given for, m/s, >= 0; 0 = use them as given at any speed. At a commanded speed v, at_speed multiplies kf, km, kf_turn, km_turn, k_single_wall, yaw_rate_max_radps (and the obstacle offset's rate and gain) by v / v_ref and divides c_single_wall_s and the scene's imbalance thresholds by it. Why linear in v: a tau difference is a distance difference over v, so u = k (tau_a - tau_b) turns k / v per metre of imbalance; with alpha and beta fixed in seconds, the heading correction each Sense-Perceive-Act cycle makes for a given heading error is then the same at every speed, and so are the turning radius at saturation (0.5 m) and the Single Wall distance. Without it the default gains limit-cycled at 0.3 m/s (saturated +-1 rad/s on alternate cycles) and turned too late at 1 m/s.
     speed_max_mps: 2.0  # Forward speed saturation, m/s, >= 0 (Jackal: 2 m/s).
     yaw_rate_max_radps: 1.0  # Yaw rate saturation, rad/s, > 0 (reference: 1 rad/s).
+  layout: reference  # Region layout preset.
   node:
     undistort: false  # Undistort feature positions with the camera's distortion coefficients (CameraInfo d or the calibration YAML) before tau (tau_computation, combined).
   obstacle:
@@ -172,6 +176,14 @@ taunav_combined:
     wait_s: 0.5  # Standing still after a stop before recovering, seconds, >= 0.
   robot:
     speed_mps: 0.5  # Cruising forward speed the controller commands (thesis ch. 3: 0.5 m/s), in [0, max_speed_mps].
+  ros:
+    cmd_vel_stamped: false  # Publish geometry_msgs/TwistStamped instead of Twist (stamped with the node's clock, frame base_link), as Clearpath's ROS 2 Jazzy robots take on cmd_vel. Read at start.
+    image_transport: raw  # raw (sensor_msgs/Image) or compressed (CompressedImage on <image topic>/compressed). Read at start.
+    publish_debug_image: false  # Combined node: publish annotated frames (bgr8) on the debug topic.
+    publish_flow: false  # Combined node: also publish OpticalFlow.
+    publish_taus: false  # Combined node: also publish the per-frame TauValues.
+    tick_hz: 10.0  # Rate of the safety timer of the controller and combined nodes (it stops the robot when perception stops arriving), Hz, in [1, 1000].
+    use_camera_info: true  # Take the principal point from sensor_msgs/CameraInfo when published.
   safety:
     clock_reset_s: 1.0  # A stamp this many seconds or more before the previous one is a clock restart (replay loop, simulator reset): the controller resets and starts over. Smaller backward steps and repeated stamps are ignored. Seconds, > 0.
     lost_timeout_s: 1.5  # Seconds since the last perceive step that saw a usable scene (not lost) after which, once a later perceive step has failed (or, in continuous mode, a frame came without flow), the command is zero speed and the recovery takes over (recovery.*), > 0. Perception that keeps succeeding never stops the robot, however long a cycle is.
@@ -232,6 +244,17 @@ taunav_sim:
     speed_mps: 0.5  # Cruising forward speed the controller commands (thesis ch. 3: 0.5 m/s), in [0, max_speed_mps].
     width_m: 0.43  # Footprint width along body y (Jackal-class: 0.43 m).
     x_icr_m: 0.0  # SKID_STEER: body-x coordinate of the instantaneous centre of rotation relative to the pose origin (the centre of mass in appendix B); the body skids laterally at v_y = -x_icr_m * omega (eq. B.7). With equal lateral friction per unit load the ICR sits under the centre of mass at low speed, hence the default 0; positive values put it ahead, so the rear swings out in a turn. Must lie within the footprint.
+  sensor:
+    # blur_samples:  # Renders averaged over the exposure, integer 2-64. Profiles: 3.
+    # drop_probability:  # Probability that a frame is dropped (the last one is repeated and flagged), in [0, 1). Profiles: 0, 0.03, 0.05.
+    # exposure_s:  # Exposure time, s, over which motion blurs the frame, >= 0 and at most one frame period (1 / camera.rate_hz); 0 = no blur. Profiles: 0, 1/120, 1/60.
+    # gain_jitter:  # Standard deviation of the log of the per-frame exposure gain (auto exposure flicker), >= 0. Profiles: 0, 0.08, 0.12.
+    # gamma:  # Encoding gamma, in [1, 4], for worlds whose gray levels are linear light: out = 255 (v / 255)^(1 / gamma); 1 = off. The bundled worlds' gray levels are already what a camera delivers, so every profile keeps 1 (docs/sensor.md).
+    # noise_std_gray:  # Gaussian pixel noise, standard deviation in gray levels (0-255, before gamma), >= 0. Profiles: ideal 0, indoor 5, dim 9.
+    profile: ideal  # Named numbers: ideal (everything off, the renderer's frames bit for bit), indoor (an ordinary camera in a lit room) or dim (a dim room: longer exposure, more gain, more noise); docs/sensor.md lists them.
+    # shading:  # Strength of a light at the camera, in [0, 1]: surfaces seen at a grazing angle or far away are darker, radiance times (1 - shading) + shading * cos(incidence) / (1 + distance / shading_falloff_m); 0 = flat. Profiles: 0, 0.5, 0.7.
+    # shading_falloff_m:  # Distance at which that light halves, metres, >= 0; 0 = no falloff. Profiles: 0, 10, 6.
+    # vignetting:  # Fraction of light lost in the image's farthest corner, in [0, 1), with a cos^4-shaped fall from the principal point. Profiles: 0, 0.25, 0.4.
   sim:
     mip_filter: linear-u  # The renderer's texture filter (MipFilter): the default linear-u blends two mip levels along the surface; nearest fetches one (a little softer, never aliasing) and renders about a third faster, for long sweeps where that matters more than texture fidelity.
     physics_hz: 100.0  # Maximum physics step rate.

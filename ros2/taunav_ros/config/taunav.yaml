@@ -3,7 +3,7 @@
 # Optional keys unset by default (set them to a value to use one) are listed per node.
 #   optical_flow: perception.lk_epsilon_px, perception.lk_max_iterations, perception.lk_max_level, perception.lk_window_px
 #   combined: perception.lk_epsilon_px, perception.lk_max_iterations, perception.lk_max_level, perception.lk_window_px
-#   sim: camera.focal_x_px, camera.focal_y_px, camera.principal_x_px, camera.principal_y_px
+#   sim: camera.focal_x_px, camera.focal_y_px, camera.principal_x_px, camera.principal_y_px, sensor.blur_samples, sensor.drop_probability, sensor.exposure_s, sensor.gain_jitter, sensor.gamma, sensor.noise_std_gray, sensor.shading, sensor.shading_falloff_m, sensor.vignetting
 /**/optical_flow:
   ros__parameters:
     perception:
@@ -249,3 +249,5 @@
       physics_hz: 100.0
       skip_unused_frames: true
       time_limit_s: 0.0
+    sensor:
+      profile: ideal

@@ -7,9 +7,12 @@ adapters read these tables (:func:`taunav.ros.params.option_table`), so names, d
 descriptions cannot drift apart:
 
 - :class:`AdapterOptions`: how the perception nodes talk to the middleware (image transport,
-  safety-timer rate, ...). :data:`NODE_OPTIONS` says which of them each node of each adapter
-  takes. ROS 2 declares them as ``ros.<name>`` (its parameters are one flat namespace beside
-  the configuration keys), ROS 1 as the private ``~<name>``.
+  safety-timer rate, ...). :data:`NODE_OPTIONS` says which of them each node takes, the same in
+  both adapters. Every parameter has one dotted name in both adapters, and ROS 1 writes the
+  dots as ``/`` under the node's private namespace, as it does for the configuration keys: the
+  adapter options are ``ros.<name>`` (ROS 2 ``ros.tick_hz``, ROS 1 ``~ros/tick_hz``). ROS 1's
+  old spellings (``~tick_hz``, ``~image_transport``: :data:`DEPRECATED_NAMES`) still work for
+  one release, with a warning naming the new key.
 - :class:`SimOptions`: the simulator node's options, with the same names in both adapters
   (``world``, ``lockstep``, ...; ROS 1 ``~world``), plus the run-configuration sections it
   reads (:data:`SIM_CONFIG_SECTIONS`: ``camera.*``, ``robot.*``, ``sim.*``, ``sensor.*``).
@@ -20,7 +23,7 @@ Nothing here imports the simulator or a middleware: the robot-side nodes read th
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 from enum import Enum
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any, Final, TypeVar
@@ -30,21 +33,26 @@ from taunav.errors import ConfigError
 from taunav.ros.params import ParamSpec, config_specs, option_table
 
 if TYPE_CHECKING:
-    from collections.abc import Callable, Mapping
+    from collections.abc import Callable, Collection, Mapping
 
 __all__ = [
     "ADAPTER_OPTIONS",
+    "ADAPTER_SECTION",
+    "DEPRECATED_NAMES",
     "NODE_OPTIONS",
+    "SIM_CONFIG_EXCLUDED",
     "SIM_CONFIG_SECTIONS",
     "SIM_OPTIONS",
     "START_ONLY",
     "AdapterOptions",
     "ImageTransport",
-    "Middleware",
     "SimOnDone",
     "SimOptions",
+    "adapter_option_specs",
+    "apply_adapter_options",
     "apply_options",
     "refusal",
+    "renamed",
     "sim_config_specs",
 ]
 
@@ -56,13 +64,6 @@ def _check_bool(options: object, name: str) -> None:
         raise ConfigError(msg)
 
 
-class Middleware(Enum):
-    """The two adapters."""
-
-    ROS1 = "ros1"
-    ROS2 = "ros2"
-
-
 class ImageTransport(Enum):
     """How the image nodes receive frames."""
 
@@ -72,7 +73,7 @@ class ImageTransport(Enum):
 
 @dataclass(frozen=True)
 class AdapterOptions:
-    """Options of the perception nodes' adapters (ROS 2 ``ros.<name>``, ROS 1 ``~<name>``).
+    """Options of the perception nodes' adapters (parameters ``ros.<name>``; ROS 1 ``~ros/<name>``).
 
     Attributes:
         tick_hz: Rate of the safety timer of the controller and combined nodes (it stops the
@@ -115,29 +116,66 @@ START_ONLY: Final = ("image_transport", "cmd_vel_stamped")
 #: Every adapter option by name (bare: each adapter spells it its way).
 ADAPTER_OPTIONS: Final = MappingProxyType({s.name: s for s in option_table(AdapterOptions)})
 
-#: Which adapter options each node (a core name of taunav.ros.params.NODE_NAMES) takes. ROS 1
-#: publishes flow, taus and the debug image while something subscribes, always uses
-#: camera_info when it comes, and commands with Twist.
+#: Which adapter options each node (a core name of taunav.ros.params.NODE_NAMES) takes, in
+#: ROS 1 and ROS 2 alike.
 NODE_OPTIONS: Final = MappingProxyType(
     {
-        Middleware.ROS2: MappingProxyType(
-            {
-                "optical_flow": ("image_transport",),
-                "tau_computation": ("use_camera_info",),
-                "controller": ("tick_hz", "cmd_vel_stamped"),
-                "combined": tuple(f.name for f in fields(AdapterOptions)),
-            }
-        ),
-        Middleware.ROS1: MappingProxyType(
-            {
-                "optical_flow": ("image_transport",),
-                "tau_computation": (),
-                "controller": ("tick_hz",),
-                "combined": ("image_transport", "tick_hz"),
-            }
-        ),
+        "optical_flow": ("image_transport",),
+        "tau_computation": ("use_camera_info",),
+        "controller": ("tick_hz", "cmd_vel_stamped"),
+        "combined": tuple(f.name for f in fields(AdapterOptions)),
     }
 )
+
+#: The section of the adapter options in parameter names: ``ros.tick_hz``.
+ADAPTER_SECTION: Final = "ros"
+
+#: Old ROS 1 spellings of adapter options (before ROS 1 and ROS 2 shared ``ros.<name>``) ->
+#: the key that replaces them. Taken, with a warning, until the next release.
+DEPRECATED_NAMES: Final = MappingProxyType(
+    {"tick_hz": "ros.tick_hz", "image_transport": "ros.image_transport"}
+)
+
+
+def adapter_option_specs(node: str) -> tuple[ParamSpec, ...]:
+    """The adapter-option parameters of one node (``ros.tick_hz``, ...), in both adapters.
+
+    Args:
+        node: A core name of :data:`taunav.ros.params.NODE_NAMES`.
+    """
+    names = NODE_OPTIONS[node]
+    return tuple(replace(ADAPTER_OPTIONS[n], name=f"{ADAPTER_SECTION}.{n}") for n in names)
+
+
+def renamed(
+    values: Mapping[str, Any], *, known: Collection[str], spell: Callable[[str], str] = str
+) -> tuple[dict[str, Any], list[str]]:
+    """``values`` with deprecated parameter names replaced by their new keys, and the warnings.
+
+    Args:
+        values: Parameter name -> value, as given (old and new spellings).
+        known: The node's parameter names; an old name whose new key is not one of them stays
+            (and is refused as unknown).
+        spell: The parameter as the adapter names it (ROS 1 ``~ros/tick_hz``).
+
+    Returns:
+        The values under the new names (a value given under both names: the new one's), and
+        one line per old name used, naming the new key.
+    """
+    out = dict(values)
+    warnings = []
+    for old, new in DEPRECATED_NAMES.items():
+        if old not in out or new not in known:
+            continue
+        value = out.pop(old)
+        if new in out:
+            warnings.append(f"parameter {spell(old)} ignored: {spell(new)} replaces it and is set")
+            continue
+        out[new] = value
+        warnings.append(
+            f"parameter {spell(old)} is deprecated and goes in the next release: use {spell(new)}"
+        )
+    return out, warnings
 
 
 class SimOnDone(Enum):
@@ -222,9 +260,14 @@ SIM_OPTIONS: Final = MappingProxyType({s.name: s for s in option_table(SimOption
 SIM_CONFIG_SECTIONS: Final = ("camera", "robot", "sim", "sensor")
 
 
+#: Keys of those sections that are not parameters: a list of records (``sensor.faults``, camera
+#: faults in time) has no ROS parameter type; a run's ``--config`` file sets it.
+SIM_CONFIG_EXCLUDED: Final = ("sensor.faults",)
+
+
 def sim_config_specs() -> tuple[ParamSpec, ...]:
     """The run-configuration parameters of the simulator node (the keys of ``taunav run --set``)."""
-    return config_specs(SIM_CONFIG_SECTIONS)
+    return config_specs(SIM_CONFIG_SECTIONS, exclude=SIM_CONFIG_EXCLUDED)
 
 
 OptionsT = TypeVar("OptionsT")
@@ -255,6 +298,20 @@ def refusal(
     return f"parameters refused together ({given}): {error}"
 
 
+def apply_adapter_options(
+    options: AdapterOptions, values: Mapping[str, Any], *, spell: Callable[[str], str] = str
+) -> AdapterOptions:
+    """``options`` with adapter-option parameter values (``ros.tick_hz``: ...) applied, all or none.
+
+    Raises:
+        ConfigError: Naming the parameter (``spell`` of its name), for an unknown one or a value
+            the options reject; ``options`` is unchanged.
+    """
+    prefix = f"{ADAPTER_SECTION}."
+    bare = {k.removeprefix(prefix): v for k, v in values.items()}
+    return apply_options(options, bare, spell=lambda n: spell(prefix + n))
+
+
 def apply_options(
     options: OptionsT, values: Mapping[str, Any], *, spell: Callable[[str], str] = str
 ) -> OptionsT:
@@ -262,8 +319,8 @@ def apply_options(
 
     Args:
         options: The options in force.
-        values: Option name (bare: ``tick_hz``) -> value; strings are coerced to the field's
-            type (``"compressed"``, ``"true"``).
+        values: Option name (the field: ``tick_hz``, ``world``) -> value; strings are coerced
+            to the field's type (``"compressed"``, ``"true"``).
         spell: The parameter as the adapter names it, for the message of a refused one.
 
     Raises:

@@ -247,11 +247,12 @@ def _build_parameters() -> Mapping[str, tuple[ParamSpec, ...]]:
 NODE_PARAMETERS: Final = _build_parameters()
 
 
-def config_specs(keys: Iterable[str]) -> tuple[ParamSpec, ...]:
+def config_specs(keys: Iterable[str], *, exclude: Iterable[str] = ()) -> tuple[ParamSpec, ...]:
     """The parameters of run-configuration keys; a section name stands for all its keys.
 
     Args:
         keys: Dotted keys or sections of :class:`RunConfig` (``camera``, ``sim.time_limit_s``).
+        exclude: Leaf keys of those sections to leave out (ones no ROS parameter can hold).
 
     Returns:
         One ParamSpec per leaf key, in the order given (a section's keys in field order).
@@ -261,7 +262,9 @@ def config_specs(keys: Iterable[str]) -> tuple[ParamSpec, ...]:
             a ROS parameter.
     """
     root = _Root()
-    return tuple(_spec(root, name) for key in keys for name in _expand(root, key))
+    skip = set(exclude)
+    names = [name for key in keys for name in _expand(root, key) if name not in skip]
+    return tuple(_spec(root, name) for name in names)
 
 
 def option_table(options: type) -> tuple[ParamSpec, ...]:

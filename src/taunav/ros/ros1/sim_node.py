@@ -3,7 +3,8 @@
 The node ``sim`` (rospy name ``taunav_sim``) reads its private parameters at start: the options
 of :class:`~taunav.ros.options.SimOptions` by their names (``~world``, ``~seed``,
 ``~lockstep``, ...; the ROS 2 node takes the same ones) and the run-configuration keys of the
-``camera``, ``robot`` and ``sim`` sections (``~camera/width_px``, ``~sim/time_limit_s``, ...),
+``camera``, ``robot``, ``sim`` and ``sensor`` sections (``~camera/width_px``,
+``~sensor/profile``, ...: the environment of ``taunav run``, lens and sensor effects included),
 and writes the values it uses back. It subscribes to ``jackal_velocity_controller/cmd_vel``
 (Twist, or TwistStamped with ``~cmd_vel_stamped``) and publishes, per frame, ``/clock``,
 ``front/camera_info``, ``front/image_raw`` (mono8) and ``odom`` (nav_msgs/Odometry), all at the
@@ -35,16 +36,10 @@ from taunav.ros.options import (
     refusal,
     sim_config_specs,
 )
-from taunav.ros.ros1.nodes import (
-    _Api,
-    _flatten,
-    _image_to_ros,
-    _Parameters,
-    _set_header,
-    _Warner,
-    main,
-    param_name,
-)
+from taunav.ros.ros1.messages import image_to_ros, set_header
+from taunav.ros.ros1.nodes import main
+from taunav.ros.ros1.parameters import PrivateParameters, flatten, param_name
+from taunav.ros.ros1.runtime import Api, Warner
 from taunav.ros.sim_core import SIM_TOPICS, SimCore, SimFrame, SimLoop
 
 __all__ = ["SimNode", "sim_main"]
@@ -65,7 +60,6 @@ class _SimMessages:
     clock: Any
     odometry: Any
     string: Any
-    twist_stamped: Any
 
 
 def _load_sim_messages() -> _SimMessages:
@@ -73,15 +67,13 @@ def _load_sim_messages() -> _SimMessages:
         clock = importlib.import_module("rosgraph_msgs.msg").Clock
         odometry = importlib.import_module("nav_msgs.msg").Odometry
         string = importlib.import_module("std_msgs.msg").String
-        twist_stamped = importlib.import_module("geometry_msgs.msg").TwistStamped
     except ImportError as exc:
         msg = (
             f"the simulator node needs nav_msgs, std_msgs and rosgraph_msgs ({exc}); on Debian "
             "install python3-nav-msgs (scripts/setup_ros1.sh)"
         )
         raise InputError(msg) from exc
-    return _SimMessages(clock=clock, odometry=odometry, string=string,
-                        twist_stamped=twist_stamped)  # fmt: skip
+    return _SimMessages(clock=clock, odometry=odometry, string=string)
 
 
 class SimNode:
@@ -100,15 +92,14 @@ class SimNode:
         WorldError: If the world cannot be loaded or its start collides.
     """
 
-    def __init__(self, api: _Api) -> None:
+    def __init__(self, api: Api) -> None:
         rospy = api.rospy
         self._api = api
-        self._warn = _Warner(rospy)
+        self._warn = Warner(rospy)
         self._messages = messages = _load_sim_messages()
         config = sim_config_specs()
         keys = {spec.name for spec in config}
-        table = {name: (spec.default, spec.description) for name, spec in SIM_OPTIONS.items()}
-        params = _Parameters(rospy, options=table, keys=keys)
+        params = PrivateParameters(rospy, options=tuple(SIM_OPTIONS.values()), keys=keys)
         options = apply_options(SimOptions(), params.options, spell=param_name)
         default = RunConfig()
         try:
@@ -120,7 +111,7 @@ class SimNode:
             raise ConfigError(text) from None
         self._core = SimCore(options=options, run_config=run)
         params.publish(config_to_dict(options))
-        flat = _flatten({s: config_to_dict(getattr(run, s)) for s in SIM_CONFIG_SECTIONS})
+        flat = flatten({s: config_to_dict(getattr(run, s)) for s in SIM_CONFIG_SECTIONS})
         params.publish({k: v for k, v in flat.items() if k in keys})
         self._clock = rospy.Publisher(_topic("clock"), messages.clock, queue_size=_QUEUE)
         self._info = rospy.Publisher(_topic("camera_info"), api.camera_info, queue_size=_QUEUE)
@@ -129,7 +120,7 @@ class SimNode:
         self._episode = rospy.Publisher(
             _topic("episode"), messages.string, queue_size=1, latch=True
         )
-        kind = messages.twist_stamped if options.cmd_vel_stamped else api.twist
+        kind = api.twist_stamped if options.cmd_vel_stamped else api.twist
         self._subscriber = rospy.Subscriber(
             _topic("cmd_vel"), kind, self._on_cmd_vel, queue_size=_QUEUE
         )
@@ -167,10 +158,10 @@ class SimNode:
             clock.clock = api.rospy.Time(*split_stamp(frame.clock_s))
             self._clock.publish(clock)
         self._info.publish(self._camera_info(frame))
-        self._image.publish(_image_to_ros(api, frame.image))
+        self._image.publish(image_to_ros(api, frame.image))
         odom = frame.odometry
         msg = messages.odometry()
-        _set_header(api, msg.header, stamp_s=odom.stamp_s, frame_id=odom.frame_id)
+        set_header(api, msg.header, stamp_s=odom.stamp_s, frame_id=odom.frame_id)
         msg.child_frame_id = odom.child_frame_id
         msg.pose.pose.position.x = odom.pose.x_m
         msg.pose.pose.position.y = odom.pose.y_m
@@ -185,7 +176,7 @@ class SimNode:
     def _camera_info(self, frame: SimFrame) -> Any:
         info = frame.camera_info
         msg = self._api.camera_info()
-        _set_header(self._api, msg.header, stamp_s=info.stamp_s, frame_id=info.frame_id)
+        set_header(self._api, msg.header, stamp_s=info.stamp_s, frame_id=info.frame_id)
         msg.width, msg.height = info.intrinsics.width, info.intrinsics.height
         msg.distortion_model = info.distortion_model
         msg.D = list(info.d)

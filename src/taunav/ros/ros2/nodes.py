@@ -67,6 +67,7 @@ from taunav.ros.ros2.parameters import (
     changed_values,
     declare,
     option_specs,
+    refuse_undeclared,
     ros_value,
 )
 from taunav.ros.ros2.runtime import MiddlewareUnavailableError, load_ros2
@@ -159,6 +160,7 @@ class _Shell:
         try:
             declare(ros, self.node, self._core_specs)
             declare(ros, self.node, self._option_specs)
+            refuse_undeclared(self.node, known=self._names)
             values = changed_values(ros, self.node, self._core_specs)
             if values:
                 apply_parameters(self._core, values)

@@ -17,22 +17,21 @@ Parameter files (``--ros-args --params-file``) may nest the dotted keys (``spa: 
 from __future__ import annotations
 
 import sys
-from dataclasses import replace
 from typing import TYPE_CHECKING, Any, Final
 
 import yaml
 
+from taunav.errors import ConfigError, did_you_mean
 from taunav.ros.options import (
-    ADAPTER_OPTIONS,
     NODE_OPTIONS,
     SIM_OPTIONS,
     START_ONLY,
     AdapterOptions,
     ImageTransport,
-    Middleware,
+    adapter_option_specs,
+    apply_adapter_options,
     sim_config_specs,
 )
-from taunav.ros.options import apply_options as shared_apply_options
 from taunav.ros.params import NODE_NAMES, NODE_PARAMETERS
 
 if TYPE_CHECKING:
@@ -52,7 +51,9 @@ __all__ = [
     "current_value",
     "declare",
     "default_parameters_yaml",
+    "node_specs",
     "option_specs",
+    "refuse_undeclared",
     "ros_value",
 ]
 
@@ -63,17 +64,23 @@ SIM_NODE_NAME: Final = "sim"
 #: The adapter's own options; one definition with the ROS 1 adapter's (taunav.ros.options).
 Ros2Options = AdapterOptions
 
-#: Which adapter options each node declares (as ``ros.<name>``).
-OPTION_KEYS: Final = NODE_OPTIONS[Middleware.ROS2]
-
-
-def _spell(name: str) -> str:
-    return f"ros.{name}"
+#: Which adapter options each node declares (as ``ros.<name>``; the ROS 1 nodes take the same).
+OPTION_KEYS: Final = NODE_OPTIONS
 
 
 def option_specs(node: str) -> tuple[ParamSpec, ...]:
     """The ``ros.*`` parameters of one node (a name of :data:`taunav.ros.params.NODE_NAMES`)."""
-    return tuple(replace(ADAPTER_OPTIONS[name], name=_spell(name)) for name in OPTION_KEYS[node])
+    return adapter_option_specs(node)
+
+
+def node_specs(node: str) -> tuple[ParamSpec, ...]:
+    """Every parameter a node declares (its core's, then its ``ros.*`` options).
+
+    ``sim``: the simulator's options and its run-configuration keys.
+    """
+    if node == SIM_NODE_NAME:
+        return (*SIM_OPTIONS.values(), *sim_config_specs())
+    return (*NODE_PARAMETERS[node], *option_specs(node))
 
 
 def apply_options(options: Ros2Options, values: Mapping[str, Any]) -> Ros2Options:
@@ -82,8 +89,7 @@ def apply_options(options: Ros2Options, values: Mapping[str, Any]) -> Ros2Option
     Raises:
         ConfigError: Naming the parameter, for an unknown one or a value the options reject.
     """
-    bare = {k.removeprefix("ros."): v for k, v in values.items()}
-    return shared_apply_options(options, bare, spell=_spell)
+    return apply_adapter_options(options, values)
 
 
 def ros_value(value: Any) -> Any:
@@ -117,6 +123,24 @@ def declare(ros: Ros2, node: Any, specs: Iterable[ParamSpec], *, read_only: bool
         node.declare_parameter(spec.name, value, descriptor)
 
 
+def refuse_undeclared(node: Any, *, known: Iterable[str]) -> None:
+    """Refuse a parameter given to ``node`` (``-p``, a parameter file) that it does not declare.
+
+    rclpy keeps such values without a word; the ROS 1 nodes refuse an unknown private
+    parameter, and so do these, so that a typo never passes as a default silently.
+
+    Raises:
+        ConfigError: Naming the first unknown parameter, with a "did you mean".
+    """
+    names = sorted(known)
+    given = getattr(node, "_parameter_overrides", {})  # what -p and parameter files set
+    for name in sorted(given):
+        if node.has_parameter(name) or name.startswith("qos_overrides."):
+            continue  # rclpy's own (use_sim_time), or a QoS override of a publisher
+        msg = f"unknown parameter {name}{did_you_mean(name, names)}"
+        raise ConfigError(msg)
+
+
 def current_value(ros: Ros2, node: Any, name: str) -> Any:
     """A declared parameter's value in configuration form; None when it is unset."""
     try:
@@ -148,10 +172,7 @@ def default_parameters_yaml() -> str:
         "# Optional keys unset by default (set them to a value to use one) are listed per node.",
     ]
     document: dict[str, Any] = {}
-    nodes: dict[str, tuple[ParamSpec, ...]] = {
-        node: (*NODE_PARAMETERS[node], *option_specs(node)) for node in NODE_NAMES
-    }
-    nodes[SIM_NODE_NAME] = (*SIM_OPTIONS.values(), *sim_config_specs())
+    nodes = {node: node_specs(node) for node in (*NODE_NAMES, SIM_NODE_NAME)}
     for node, specs in nodes.items():
         tree: dict[str, Any] = {}
         unset = []

@@ -3,8 +3,9 @@
 :class:`SimNode` (default name ``sim``) declares the simulator's parameters (read only, read
 at start): the options of :class:`~taunav.ros.options.SimOptions` by their names (``world``,
 ``seed``, ``lockstep``, ...; the ROS 1 node takes the same ones) and the run-configuration keys
-of the ``camera``, ``robot`` and ``sim`` sections (``camera.width_px``, ``sim.time_limit_s``,
-...). It subscribes to cmd_vel (Twist, or TwistStamped with ``cmd_vel_stamped``) and publishes,
+of the ``camera``, ``robot``, ``sim`` and ``sensor`` sections (``camera.width_px``,
+``sensor.profile``, ...: the environment of ``taunav run``, lens and sensor effects included).
+It subscribes to cmd_vel (Twist, or TwistStamped with ``cmd_vel_stamped``) and publishes,
 per frame, ``/clock``, ``/front/camera_info``, ``/front/image_raw`` (mono8) and ``/odom``
 (nav_msgs/Odometry), all at the frame's simulated stamp, plus a JSON summary of each finished
 episode on ``/taunav/sim/episode`` (std_msgs/String, transient local: late subscribers get the
@@ -32,7 +33,7 @@ from taunav.ros.ros2.messages import (
     twist_from_msg,
 )
 from taunav.ros.ros2.nodes import _create_node, _main
-from taunav.ros.ros2.parameters import current_value, declare
+from taunav.ros.ros2.parameters import current_value, declare, refuse_undeclared
 from taunav.ros.sim_core import SIM_TOPICS, SimCore, SimFrame, SimLoop, SimStatus
 
 if TYPE_CHECKING:
@@ -123,6 +124,7 @@ class SimNode:
         config = sim_config_specs()
         declare(ros, self.node, SIM_OPTIONS.values(), read_only=True)
         declare(ros, self.node, config, read_only=True)
+        refuse_undeclared(self.node, known=[*SIM_OPTIONS, *(spec.name for spec in config)])
         values = {name: current_value(ros, self.node, name) for name in SIM_OPTIONS}
         options = apply_options(SimOptions(), values)
         changed = {}
