@@ -145,6 +145,24 @@ _COMMAND_NOTES: dict[str, tuple[str, tuple[str, ...]]] = {
             "taunav replay rosbag2_folder --image-topic /camera/image_raw --debug-hz 5",
         ),
     ),
+    "maps": (
+        (
+            "Each `SOURCE` is a bundled world id or world `.yaml` (one closed-loop episode with "
+            "the default controller, `--seed`, `--config` / `--set`; the flow fields of its sense "
+            "phases count), a ROS 1 / ROS 2 bag (`--image-topic`), a video or a folder of images "
+            "(`--fps`; every frame pair counts). Writes `maps.json` (per region of `--layout`: "
+            "mean flow magnitude in px/s, mean flow vector, features per frame, the pooled taus' "
+            "trimmed mean, spread, median and quartiles; heat-map cells; histograms; missing "
+            "values are null) and `regions.png`, `heatmap.png`, `keypoints.png`, "
+            "`histogram.png`; one sub-folder per source when there are several; one JSON line "
+            "per source on stdout. Details in [maps.md](maps.md)."
+        ),
+        (
+            "taunav maps corridor --out out/maps/corridor --layout eight",
+            "taunav maps l-turn single-wall --out out/maps --layout eight",
+            "taunav maps run.bag frames/ --fps 30 --out out/maps",
+        ),
+    ),
     "reproduce": (
         (
             "Writes one PNG per figure and `REPORT.md` (each claim of the thesis, as printed and "

@@ -28,6 +28,7 @@ COMMANDS: tuple[tuple[str, str], ...] = (
     ("suite", "closed-loop episodes over worlds and seeds: a table and suite.json"),
     ("flow", "perception on a video or image folder: taus.csv and annotated.mp4"),
     ("replay", "perception and controller on a recorded bag: replay.mcap, taus.csv, timeline.png"),
+    ("maps", "flow and tau maps of a world, bag, video or images: per region, heat map, keypoints"),
     ("reproduce", "the thesis's figures and claims, with a report"),
     ("sweep", "closed-loop sweeps over worlds, seeds and config keys (local or Ray); 'sweep plot'"),
 )
