@@ -41,9 +41,11 @@ from rosgraph_msgs.msg import Clock  # noqa: E402
 from sensor_msgs.msg import CompressedImage, Image  # noqa: E402
 from std_msgs.msg import String  # noqa: E402
 
+from taunav.config import run_config  # noqa: E402
 from taunav.ros.core import NODE_PARAMETERS, array_to_image, split_stamp  # noqa: E402
 from taunav.ros.ros1.msgs import load_messages  # noqa: E402
 from taunav.sim import CameraConfig, make  # noqa: E402
+from taunav.sim.env import make_from_config  # noqa: E402
 from tests.ros.same_commands import (  # noqa: E402
     after_first_flow,
     bag_frames,
@@ -659,6 +661,56 @@ def test_sim_paces_itself_and_resets_with_a_clock_that_never_goes_back(graph: Ro
     assert all(
         n <= (arrived_s - launched_s) * 4.0 * RATE_HZ + 2 for n, arrived_s in enumerate(wall_s)
     )
+
+
+def test_the_sim_node_with_an_indoor_sensor_and_a_lens(graph: Ros1Graph) -> None:
+    """sensor.profile=indoor and a barrel lens: taunav run's frames, the lens on camera_info."""
+    from sensor_msgs.msg import CameraInfo  # noqa: PLC0415  # only after the rospy check
+
+    ns = "/indoor"
+    k1, k2 = -0.2, 0.05  # 9 k1^2 - 20 k2 < 0: the model never folds over (config/camera.py)
+    episodes: list[dict[str, Any]] = []
+    images = Listener(f"{ns}/front/image_raw", Image)
+    infos = Listener(f"{ns}/front/camera_info", CameraInfo)
+    cmds = Listener(f"{ns}/jackal_velocity_controller/cmd_vel", Twist)
+    episode = rospy.Subscriber(
+        f"{ns}/taunav/sim/episode", String, lambda m: episodes.append(json.loads(m.data))
+    )
+    combined = graph.node("combined", f"__ns:={ns}", "_node/undistort:=true")
+    sim = graph.node(
+        "sim", f"__ns:={ns}", "_lockstep:=true", "_publish_clock:=false",
+        "_sim/time_limit_s:=3.0", "_sensor/profile:=indoor", f"_camera/k1:={k1}",
+        f"_camera/k2:={k2}", f"_camera/width_px:={WIDTH}", f"_camera/height_px:={HEIGHT}",
+        f"_camera/rate_hz:={RATE_HZ}",
+    )  # fmt: skip
+    try:
+        wait_until(graph, lambda: bool(episodes), timeout_s=120, what="the indoor episode")
+    finally:
+        for listener in (images, infos, cmds):
+            listener.close()
+        episode.unregister()
+        sim.stop()
+        combined.stop()
+    result = episodes[0]
+    assert result["frames"] == 91  # reset frame + 3 s x 30 Hz
+    assert not result["collided"], result
+    info = infos.snapshot()[0]
+    assert (info.distortion_model, list(info.D)) == ("plumb_bob", [k1, k2, 0.0, 0.0, 0.0])
+    # fx = fy = (W / 2) / tan(122 deg / 2); the principal point ((W-1)/2, (H-1)/2).
+    f = 0.5 * WIDTH / math.tan(math.radians(122.0) / 2.0)
+    expected = [f, 0.0, (WIDTH - 1) / 2, 0.0, f, (HEIGHT - 1) / 2, 0.0, 0.0, 1.0]
+    assert list(info.K) == pytest.approx(expected, rel=1e-12)
+    # The reset frame is taunav run's for the seed (sensor effects and lens included).
+    keys = {"camera.width_px": WIDTH, "camera.height_px": HEIGHT, "camera.rate_hz": RATE_HZ,
+            "sensor.profile": "indoor", "camera.k1": k1, "camera.k2": k2}  # fmt: skip
+    obs, _ = make_from_config("corridor", run_config(keys)).reset(seed=0)
+    first = next(m for m in images.snapshot() if _stamp_s(m) == 0.0)
+    np.testing.assert_array_equal(np.frombuffer(first.data, np.uint8).reshape(HEIGHT, WIDTH), obs)
+    commands = [(c.linear.x, c.angular.z) for c in cmds.snapshot()]
+    assert commands
+    assert all(math.isfinite(v) and math.isfinite(w) for v, w in commands)
+    assert max(v for v, _ in commands) > 0.0  # it drove under indoor noise
+    assert rospy.get_param(f"{ns}/taunav_sim/sensor/profile") == "indoor"
 
 
 def test_closed_loop_sim_drives_down_the_corridor(graph: Ros1Graph, tmp_path: Path) -> None:

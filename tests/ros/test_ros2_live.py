@@ -27,6 +27,7 @@ import cv2
 import numpy as np
 import pytest
 
+from taunav.config import run_config
 from taunav.ros.core import (
     TOPICS,
     ControllerCore,
@@ -54,6 +55,7 @@ from taunav.ros.ros2.nodes import (
 from taunav.ros.ros2.runtime import find_msgs_prefix
 from taunav.ros.ros2.sim_node import ODOM_TOPIC, SimNode
 from taunav.ros.sim_core import SIM_TOPICS
+from taunav.sim.env import make_from_config
 from taunav.types import RoiTaus
 from tests.ros.ros2_support import HEIGHT, LOW_RES, WIDTH, Probe, Spinner, image_msgs, wait_until
 from tests.ros.same_commands import (
@@ -289,6 +291,44 @@ def test_closed_loop_with_the_sim_node_drives_down_the_corridor(graph: Graph) ->
     summary = json.loads(episodes.snapshot()[0].data)
     assert (summary["frames"], summary["truncated"], summary["collided"]) == (301, True, False)
     assert summary["y_m"] == pytest.approx(status.y_m)
+
+
+def test_the_sim_node_with_an_indoor_sensor_and_a_lens(graph: Graph) -> None:
+    # sensor.profile=indoor and a barrel lens, as `taunav run --set` takes them: the frames are
+    # the run's (make_from_config), the CameraInfo carries the lens, the combined node
+    # undistorts with it and drives.
+    ros = graph.ros
+    k1, k2 = -0.2, 0.05  # 9 k1^2 - 20 k2 < 0: the model never folds over (config/camera.py)
+    keys = {**LOW_RES, "sensor.profile": "indoor", "camera.k1": k1, "camera.k2": k2}
+    infos = graph.probe.listen(TOPICS["camera_info"], ros.CameraInfo)
+    images = graph.probe.listen(TOPICS["image"], ros.Image)
+    cmds = graph.probe.listen(TOPICS["cmd_vel"], ros.Twist)
+    sim = graph.start(
+        SimNode, parameter_overrides={**keys, "sim.time_limit_s": 3.0, "lockstep": True}
+    )
+    combined = graph.start(CombinedNode, parameter_overrides={"node.undistort": True})
+    wait_until(lambda: sim.status().done, timeout_s=120.0, what="the end of the episode")
+    status = sim.status()
+    assert status.frames == 91  # reset frame + 3 s x 30 Hz
+    assert not status.collided
+    wait_until(lambda: len(images) >= 1 and len(infos) >= 1, timeout_s=5.0, what="frames")
+    info = infos.snapshot()[0]
+    assert (info.distortion_model, list(info.d)) == ("plumb_bob", [k1, k2, 0.0, 0.0, 0.0])
+    # fx = fy = (W / 2) / tan(122 deg / 2); the principal point ((W-1)/2, (H-1)/2).
+    f = 0.5 * WIDTH / math.tan(math.radians(122.0) / 2.0)
+    expected = [f, 0.0, (WIDTH - 1) / 2, 0.0, f, (HEIGHT - 1) / 2, 0.0, 0.0, 1.0]
+    assert list(info.k) == pytest.approx(expected, rel=1e-12)
+    assert combined.core.intrinsics.distortion[:2] == (k1, k2)  # it took the lens
+    # The first frame is taunav run's reset frame for the seed: sensor effects and lens.
+    first = next(
+        m for m in images.snapshot() if m.header.stamp.sec == 0 and m.header.stamp.nanosec == 0
+    )
+    obs, _ = make_from_config("corridor", run_config(keys)).reset(seed=0)
+    np.testing.assert_array_equal(np.asarray(first.data, np.uint8).reshape(HEIGHT, WIDTH), obs)
+    commands = [(c.linear.x, c.angular.z) for c in cmds.snapshot()]
+    assert commands
+    assert all(math.isfinite(v) and math.isfinite(w) for v, w in commands)
+    assert max(v for v, _ in commands) > 0.0  # it drove under indoor noise
 
 
 def test_run_time_parameter_change_takes_effect_and_a_bad_one_is_refused(graph: Graph) -> None:
