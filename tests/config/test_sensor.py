@@ -73,6 +73,7 @@ def test_indoor_meets_the_contract() -> None:
         "shading_falloff_m": 10.0,
         "vignetting": 0.25,
         "gamma": 1.0,
+        "faults": (),
     }
     assert indoor.enabled
     assert indoor.blurs
@@ -222,3 +223,115 @@ def test_a_lens_that_folds_inside_the_image_is_a_config_error() -> None:
     CameraConfig(k1=-0.24, k2=0.03)
     with pytest.raises(ConfigError, match=re.escape("camera.k1")):
         run_config({"camera.k1": -0.24})
+
+
+# -- faults (sensor.faults) ----------------------------------------------------------------------
+
+
+def test_faults_from_a_config_file(tmp_path: Path) -> None:
+    from taunav.config.sensor import FaultKind, SensorFault  # noqa: PLC0415
+
+    path = tmp_path / "faults.yaml"
+    path.write_text(
+        "sensor:\n"
+        "  faults:\n"
+        "    - {kind: blackout, at_s: 8.0, duration_s: 1.0}\n"
+        "    - {kind: freeze, at_s: 14.0, duration_s: 0.5}\n"
+        "    - {kind: exposure_step, at_s: 20.0, duration_s: 3.0, gain: 2.5}\n"
+        "    - {kind: occlude_left, at_s: 26.0, duration_s: 2.0}\n"
+        "    - {kind: occlude_right, at_s: 30.0, duration_s: 2.0}\n"
+        "    - {kind: drop_burst, at_s: 34.0, duration_s: 0.5}\n"
+    )
+    config = apply_overrides(RunConfig(), load_overrides_file(path))
+    faults = config.sensor.faults
+    assert [f.kind for f in faults] == list(FaultKind)
+    assert faults[2] == SensorFault(
+        kind=FaultKind.EXPOSURE_STEP, at_s=20.0, duration_s=3.0, gain=2.5
+    )
+    assert faults[5].end_s == 34.5
+    # The resolved effects carry them to the simulator, and they go back out as plain data.
+    assert config.sensor.resolve().faults == faults
+    assert config_to_dict(config)["sensor"]["faults"][0] == {
+        "kind": "blackout", "at_s": 8.0, "duration_s": 1.0, "gain": None,
+    }  # fmt: skip
+    assert apply_overrides(RunConfig(), {"sensor": config_to_dict(config)["sensor"]}) == config
+
+
+def test_faults_from_set() -> None:
+    options = parse_set_options(["sensor.faults=[{kind: freeze, at_s: 2, duration_s: 0.5}]"])
+    (fault,) = apply_overrides(RunConfig(), options).sensor.faults
+    assert (fault.kind.value, fault.at_s, fault.duration_s, fault.gain) == (
+        "freeze", 2.0, 0.5, None,
+    )  # fmt: skip
+    assert "sensor.faults" in config_keys(RunConfig())
+
+
+@pytest.mark.parametrize(
+    ("faults", "message"),
+    [
+        (
+            [{"kind": "freeze", "at_s": 1, "duration_s": 1}] * 2
+            + [{"kind": "freeze", "at_s": 1, "duration_s": 0}],
+            "sensor.faults[2].duration_s: expected a finite number > 0, got 0.0",
+        ),
+        (
+            [{"kind": "blakout", "at_s": 1, "duration_s": 1}],
+            (
+                "sensor.faults[0].kind: expected one of blackout, freeze, exposure_step, "
+                "occlude_left, occlude_right, drop_burst, got 'blakout'; did you mean 'blackout'?"
+            ),
+        ),
+        (
+            [{"kind": "blackout", "at_s": -1, "duration_s": 1}],
+            "sensor.faults[0].at_s: expected a finite number >= 0, got -1.0",
+        ),
+        (
+            [{"kind": "blackout", "at_s": 1, "duration_s": 1, "gain": 2}],
+            "sensor.faults[0].gain: only an exposure_step takes a gain, got 2.0 for blackout",
+        ),
+        (
+            [{"kind": "exposure_step", "at_s": 1, "duration_s": 1}],
+            "sensor.faults[0].gain: an exposure_step needs a gain > 0 (e.g. 2.5), got none",
+        ),
+        (
+            [{"kind": "exposure_step", "at_s": 1, "duration_s": 1, "gain": 0}],
+            "sensor.faults[0].gain: expected a finite number > 0, got 0.0",
+        ),
+        (
+            [{"kind": "blackout", "at_s": 1, "duraton_s": 1}],
+            (
+                "unknown configuration key 'sensor.faults[0].duraton_s'; "
+                "did you mean 'sensor.faults[0].duration_s'?"
+            ),
+        ),
+        (
+            [{"kind": "blackout", "at_s": 1}],
+            "sensor.faults[0]: missing duration_s; expected SensorFault fields",
+        ),
+        ([3], "sensor.faults[0]: expected a mapping of SensorFault fields, got 3"),
+        ({"kind": "blackout"}, "sensor.faults: expected a list"),
+        (
+            [{"kind": "blackout", "at_s": "soon", "duration_s": 1}],
+            "sensor.faults[0].at_s: expected a finite number, got 'soon'",
+        ),
+    ],
+)
+def test_bad_faults_name_the_key(faults: object, message: str) -> None:
+    with pytest.raises(ConfigError, match=f"^{re.escape(message)}"):
+        apply_overrides(RunConfig(), {"sensor.faults": faults})
+
+
+def test_faults_in_python() -> None:
+    from taunav.config.sensor import FaultKind, SensorFault  # noqa: PLC0415
+
+    fault = SensorFault(kind="occlude_left", at_s=1, duration_s=2)  # type: ignore[arg-type]
+    assert fault.kind is FaultKind.OCCLUDE_LEFT
+    assert isinstance(fault.at_s, float)
+    config = SensorConfig(faults=[fault])  # type: ignore[arg-type]
+    assert config.faults == (fault,)
+    assert not config.resolve().ideal
+    assert SensorConfig().resolve().ideal
+    with pytest.raises(
+        ConfigError, match=r"^sensor\.faults\[0\]: expected a SensorFault, got dict"
+    ):
+        SensorConfig(faults=({"kind": "freeze"},))  # type: ignore[arg-type]

@@ -87,11 +87,57 @@ def _coerce_tuple(key: str, value: Any, target: Any) -> tuple[Any, ...]:
         msg = f"{key}: expected a list, got {value!r}"
         raise ConfigError(msg)
     if len(args) == 2 and args[1] is Ellipsis:
+        if _is_dataclass_type(args[0]):
+            # A list of sections (sensor.faults): each element's key path carries its index.
+            return tuple(_coerce_dataclass(f"{key}[{i}]", v, args[0]) for i, v in enumerate(value))
         return tuple(_coerce_scalar(key, v, args[0]) for v in value)
     if len(args) != len(value):
         msg = f"{key}: expected {len(args)} values, got {len(value)}"
         raise ConfigError(msg)
     return tuple(_coerce_scalar(key, v, a) for v, a in zip(value, args, strict=True))
+
+
+def _is_dataclass_type(target: Any) -> bool:
+    return isinstance(target, type) and dataclasses.is_dataclass(target)
+
+
+def _coerce_dataclass(key: str, value: Any, target: type) -> Any:
+    """A dataclass made from a mapping of its fields (one element of a list of sections).
+
+    Every field is coerced to its type like a section's key; an error from the class's own
+    validation, which names the field (``duration_s: ...``), gets the key path in front.
+    """
+    if isinstance(value, target):
+        return value
+    if not isinstance(value, dict):
+        msg = f"{key}: expected a mapping of {target.__name__} fields, got {value!r}"
+        raise ConfigError(msg)
+    fields = {f.name for f in dataclasses.fields(target) if f.init}
+    hints = _hints(target)
+    kwargs: dict[str, Any] = {}
+    for name, item in value.items():
+        if name not in fields:
+            given = f"{key}.{name}"
+            hint = did_you_mean(given, [f"{key}.{f}" for f in fields])
+            msg = f"unknown configuration key '{given}'{hint}"
+            raise ConfigError(msg)
+        kwargs[name] = _coerce_scalar(f"{key}.{name}", item, hints[name])
+    try:
+        return target(**kwargs)
+    except ConfigError as exc:
+        msg = f"{key}.{exc}"
+        raise ConfigError(msg) from exc
+    except TypeError as exc:  # a required field is missing
+        missing = sorted(
+            f.name
+            for f in dataclasses.fields(target)
+            if f.init
+            and f.name not in kwargs
+            and f.default is dataclasses.MISSING
+            and f.default_factory is dataclasses.MISSING
+        )
+        msg = f"{key}: missing {', '.join(missing) or 'a field'}; expected {target.__name__} fields"
+        raise ConfigError(msg) from exc
 
 
 def _coerce_enum(key: str, value: Any, target: type[enum.Enum]) -> enum.Enum:
@@ -101,7 +147,8 @@ def _coerce_enum(key: str, value: Any, target: type[enum.Enum]) -> enum.Enum:
         if str(value).lower() in (str(member.value).lower(), member.name.lower()):
             return member
     valid = ", ".join(str(m.value) for m in target)
-    msg = f"{key}: expected one of {valid}, got {value!r}"
+    hint = did_you_mean(value, [str(m.value) for m in target])
+    msg = f"{key}: expected one of {valid}, got {value!r}{hint}"
     raise ConfigError(msg)
 
 
@@ -258,7 +305,14 @@ def config_to_dict(config: object) -> dict[str, Any]:
         elif isinstance(value, enum.Enum):
             result[name] = value.value
         elif isinstance(value, tuple):
-            result[name] = [v.value if isinstance(v, enum.Enum) else v for v in value]
+            result[name] = [_plain(v) for v in value]
         else:
             result[name] = value
     return result
+
+
+def _plain(value: object) -> object:
+    """One element of a tuple field, YAML/JSON-ready (a section as a dict, an Enum by value)."""
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return config_to_dict(value)
+    return value.value if isinstance(value, enum.Enum) else value

@@ -10,6 +10,11 @@ The simulator applies the effects in the order a camera produces them (docs/sens
 scene radiance (shading, :mod:`taunav.sim.renderer`) -> lens (distortion, vignetting, motion
 blur) -> sensor (exposure gain, noise) -> gamma encoding and quantisation to uint8
 (:mod:`taunav.sim.sensor`).
+
+``sensor.faults`` lists camera faults in time (:class:`SensorFault`, DESIGN.md section 9):
+blackout, freeze, exposure_step, occlude_left, occlude_right and drop_burst, each from ``at_s``
+for ``duration_s`` seconds of simulated time; the simulator applies them frame by frame
+(:mod:`taunav.sim.faults`, docs/sensor.md "Faults").
 """
 
 from __future__ import annotations
@@ -20,9 +25,17 @@ from dataclasses import dataclass
 from enum import Enum
 from typing import Final
 
-from taunav.errors import ConfigError
+from taunav.errors import ConfigError, did_you_mean
 
-__all__ = ["SensorConfig", "SensorEffects", "SensorProfile", "check_shading"]
+__all__ = [
+    "FaultKind",
+    "SensorConfig",
+    "SensorEffects",
+    "SensorFault",
+    "SensorProfile",
+    "check_faults",
+    "check_shading",
+]
 
 #: Most renders averaged over one exposure.
 _MAX_BLUR_SAMPLES: Final = 64
@@ -38,6 +51,23 @@ class SensorProfile(Enum):
     INDOOR = "indoor"
     #: A dim room: noise 9, jitter 0.12, 1/60 s, 5 % drops, stronger shading and vignetting.
     DIM = "dim"
+
+
+class FaultKind(Enum):
+    """What goes wrong with the camera during a :class:`SensorFault` (docs/sensor.md)."""
+
+    #: Every frame is black: the scene's light is zero (the sensor's noise still applies).
+    BLACKOUT = "blackout"
+    #: The last delivered frame is delivered again, bit for bit, with new stamps (a stuck driver).
+    FREEZE = "freeze"
+    #: The exposure gain steps by ``gain`` (auto exposure gone wrong: saturated or dark frames).
+    EXPOSURE_STEP = "exposure_step"
+    #: The left half of the image is covered by something flat and dark (a hand, a lens cap).
+    OCCLUDE_LEFT = "occlude_left"
+    #: The right half of the image is covered.
+    OCCLUDE_RIGHT = "occlude_right"
+    #: No frame is delivered at all (the environment flags each one dropped).
+    DROP_BURST = "drop_burst"
 
 
 def _number(
@@ -70,6 +100,91 @@ def check_shading(shading: object, shading_falloff_m: object) -> tuple[float, fl
     )
 
 
+def _fault_number(name: str, value: object, *, positive: bool) -> float:
+    """A fault's time or gain as a float (> 0 if positive, else >= 0), else a ConfigError.
+
+    The message names the field only (``duration_s: ...``); the configuration loader puts the
+    fault's key path in front (``sensor.faults[2].duration_s: ...``).
+    """
+    number = math.nan
+    if not isinstance(value, bool) and isinstance(value, int | float):
+        number = float(value)
+    if not (math.isfinite(number) and (number > 0.0 if positive else number >= 0.0)):
+        bound = "> 0" if positive else ">= 0"
+        msg = f"{name}: expected a finite number {bound}, got {value!r}"
+        raise ConfigError(msg)
+    return number
+
+
+@dataclass(frozen=True, kw_only=True)
+class SensorFault:
+    """One camera fault: ``kind`` from ``at_s`` for ``duration_s`` seconds of simulated time.
+
+    A frame with stamp t is affected when ``at_s <= t < at_s + duration_s``. Errors name the
+    field (``duration_s: expected ...``); from a configuration file or ``--set`` they name the
+    whole key path (``sensor.faults[2].duration_s: ...``).
+
+    Attributes:
+        kind: What goes wrong (:class:`FaultKind`; a name is accepted, e.g. ``"blackout"``).
+        at_s: Start, seconds of simulated time since the episode's reset, >= 0.
+        duration_s: Length, seconds, > 0.
+        gain: Exposure gain during an ``exposure_step``, > 0 (2.5 = two and a half times the
+            light, bright surfaces saturate; 0.2 = dark frames); None for every other kind.
+    """
+
+    kind: FaultKind
+    at_s: float
+    duration_s: float
+    gain: float | None = None
+
+    def __post_init__(self) -> None:
+        kind: object = self.kind
+        if not isinstance(kind, FaultKind):
+            names = [k.value for k in FaultKind]
+            found = next((k for k in FaultKind if str(kind).lower() == k.value), None)
+            if found is None:
+                msg = (
+                    f"kind: expected one of {', '.join(names)}, got {kind!r}"
+                    f"{did_you_mean(kind, names)}"
+                )
+                raise ConfigError(msg)
+            object.__setattr__(self, "kind", found)
+        object.__setattr__(self, "at_s", _fault_number("at_s", self.at_s, positive=False))
+        duration = _fault_number("duration_s", self.duration_s, positive=True)
+        object.__setattr__(self, "duration_s", duration)
+        if self.kind is FaultKind.EXPOSURE_STEP:
+            if self.gain is None:
+                msg = "gain: an exposure_step needs a gain > 0 (e.g. 2.5), got none"
+                raise ConfigError(msg)
+            object.__setattr__(self, "gain", _fault_number("gain", self.gain, positive=True))
+        elif self.gain is not None:
+            msg = (
+                f"gain: only an exposure_step takes a gain, got {self.gain!r} for {self.kind.value}"
+            )
+            raise ConfigError(msg)
+
+    @property
+    def end_s(self) -> float:
+        """When the fault ends (the first stamp no longer affected), seconds."""
+        return self.at_s + self.duration_s
+
+
+def check_faults(faults: object) -> tuple[SensorFault, ...]:
+    """``sensor.faults`` as a tuple of :class:`SensorFault` (a list is accepted).
+
+    Raises:
+        ConfigError: Naming ``sensor.faults`` or the element that is not a SensorFault.
+    """
+    if not isinstance(faults, list | tuple):
+        msg = f"sensor.faults: expected a list of faults, got {type(faults).__name__}"
+        raise ConfigError(msg)
+    for index, fault in enumerate(faults):
+        if not isinstance(fault, SensorFault):
+            msg = f"sensor.faults[{index}]: expected a SensorFault, got {type(fault).__name__}"
+            raise ConfigError(msg)
+    return tuple(faults)
+
+
 @dataclass(frozen=True, kw_only=True)
 class SensorEffects:
     """The resolved sensor numbers the simulator applies (:meth:`SensorConfig.resolve`).
@@ -95,6 +210,8 @@ class SensorEffects:
             radial gain, 1 at the principal point and 1 - vignetting in the farthest corner.
         gamma: Encoding gamma, in [1, 4]: out = 255 (v / 255)^(1 / gamma); 1 = linear (off),
             2.2 = the usual camera encoding.
+        faults: Camera faults in time (:class:`SensorFault`), applied frame by frame by the
+            simulator (:mod:`taunav.sim.faults`); none by default.
     """
 
     noise_std_gray: float = 0.0
@@ -106,8 +223,10 @@ class SensorEffects:
     shading_falloff_m: float = 0.0
     vignetting: float = 0.0
     gamma: float = 1.0
+    faults: tuple[SensorFault, ...] = ()
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "faults", check_faults(self.faults))
         for name in ("noise_std_gray", "gain_jitter", "exposure_s"):
             object.__setattr__(self, name, _number(name, getattr(self, name), low=0.0))
         samples: object = self.blur_samples
@@ -149,8 +268,8 @@ class SensorEffects:
 
     @property
     def ideal(self) -> bool:
-        """Whether nothing at all changes the renderer's frames (shading included)."""
-        return not self.enabled and self.shading == 0.0
+        """Whether nothing at all changes the renderer's frames (shading and faults included)."""
+        return not self.enabled and self.shading == 0.0 and not self.faults
 
 
 #: The numbers of each profile (docs/sensor.md explains the choices).
@@ -211,6 +330,11 @@ class SensorConfig:
         gamma: Encoding gamma, in [1, 4], for worlds whose gray levels are linear light: out =
             255 (v / 255)^(1 / gamma); 1 = off. The bundled worlds' gray levels are already
             what a camera delivers, so every profile keeps 1 (docs/sensor.md).
+        faults: Camera faults in time, a list of mappings with ``kind`` (blackout, freeze,
+            exposure_step, occlude_left, occlude_right, drop_burst), ``at_s`` (>= 0),
+            ``duration_s`` (> 0) and, for exposure_step only, ``gain`` (> 0); e.g.
+            ``[{kind: blackout, at_s: 8.0, duration_s: 1.0}]``. Default none; no profile has
+            any (docs/sensor.md "Faults").
     """
 
     profile: SensorProfile = SensorProfile.IDEAL
@@ -223,8 +347,10 @@ class SensorConfig:
     shading_falloff_m: float | None = None
     vignetting: float | None = None
     gamma: float | None = None
+    faults: tuple[SensorFault, ...] = ()
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "faults", check_faults(self.faults))
         profile: object = self.profile
         if not isinstance(profile, SensorProfile):
             names = ", ".join(p.value for p in SensorProfile)
@@ -242,8 +368,10 @@ class SensorConfig:
         overrides = {
             f.name: getattr(self, f.name)
             for f in dataclasses.fields(self)
-            if f.name != "profile" and getattr(self, f.name) is not None
+            if f.name not in ("profile", "faults") and getattr(self, f.name) is not None
         }
+        if self.faults:
+            overrides["faults"] = self.faults
         return dataclasses.replace(base, **overrides) if overrides else base
 
     @property

@@ -113,7 +113,9 @@ __all__ = [
 
 
 #: Frames without a single feature after which the camera counts as blind: the recovery from a
-#: stop then holds still (a frame or two of a blank view is a glitch, not blindness).
+#: stop then holds still (a frame or two of a blank view is a glitch, not blindness). A step
+#: without a field (no frame, or a repeated one) counts as such a frame while the robot moves:
+#: a moving camera must deliver new views, a still one may repeat its view.
 BLIND_FRAMES: Final = 3
 
 #: Stamps are floats (k / 60 is not exact) and a flow interval crosses the wire as float32
@@ -313,6 +315,7 @@ class SpaController:
         self._obstacle = ObstacleState()
         self._c_single_wall_s = self._effective.laws.c_single_wall_s
         self._last_good_s = 0.0
+        self._seen_s = 0.0  # stamp of the latest field in which the camera saw any feature
         self._last_perceive_ok = True
         self._turned_rad = 0.0
         self._shifted_m = 0.0
@@ -382,20 +385,25 @@ class SpaController:
             last = None
         if last is not None and stamp <= last and self._last_output is not None:
             return replace(self._last_output, roi_taus=None, perceived=False)
+        held = self._last_output.command if self._last_output is not None else None
         if last is None:
             self._start_phase(self._phase, stamp)
             self._last_good_s = stamp
-        else:
+            self._seen_s = stamp
+        elif held is not None:
             # The previous command was held over (last, stamp]: dead-reckon it for the offset.
             # Only a manoeuvre in progress uses it (IDLE starts from zero; PASS ignores it).
-            held = self._last_output.command if self._last_output is not None else None
-            if held is not None:
-                self._dead_reckon(held, stamp - last)
+            self._dead_reckon(held, stamp - last)
         self._last_stamp_s = stamp
-        if field is not None:
-            # A camera that sees no feature at all (black, covered, blinded) cannot tell what
+        moving = held is not None and (held.speed_mps != 0.0 or held.yaw_rate_radps != 0.0)
+        if field is not None and field.n_seen > 0:
+            self._blind_frames = 0
+            self._seen_s = stamp
+        elif field is not None or moving:
+            # A camera that sees no feature at all (black, covered, blinded), or delivers no
+            # new frame while the robot moves (frozen, dropping every frame), cannot tell what
             # is ahead: the recovery must not creep or back off blind (see _step_recovery).
-            self._blind_frames = self._blind_frames + 1 if field.n_seen == 0 else 0
+            self._blind_frames += 1
         if self._recovery.active:
             output = self._step_recovery(field, stamp)
         elif self._config.spa.enabled:
@@ -541,7 +549,9 @@ class SpaController:
         mode, raw = self._scene.mode, self._scene.raw
         self._last_perceive_ok = mode is not Scene.LOST
         if self._last_perceive_ok:
-            self._last_good_s = stamp_s
+            # The scene is as recent as the latest frame that saw anything: a sense phase that
+            # went blind half-way is usable, but the lost timeout runs from when sight ended.
+            self._last_good_s = min(stamp_s, self._seen_s)
             self._free_side = roomier_side(taus, default=self._recovery.side)
         if mode is not previous_mode and mode in (Scene.SINGLE_WALL_LEFT, Scene.SINGLE_WALL_RIGHT):
             self._c_single_wall_s = self._single_wall_setpoint(mode, taus)

@@ -82,29 +82,67 @@ def flow_at_wire_precision(field: FlowField) -> FlowField:
 class FlowStage:
     """Frames in, sparse flow out at wire precision (the Optical Flow node, thesis 5.1).
 
+    A repeated frame is no measurement: a frame bit-identical to the previous one, after a flow
+    that saw features, gives no flow (None), as a dropped frame does. A real camera's noise
+    makes two frames differ even at rest; only a stuck driver repeats one bit for bit, so a
+    frozen camera reads as blind (the controller holds still while frames with no flow come as
+    it moves, ``SpaController``: BLIND_FRAMES). A camera at rest in a noiseless simulation
+    repeats its frames too: that is why a repeat gives no flow rather than a field with no
+    feature (which the controller counts as blind even at rest, e.g. a black frame). The
+    tracker still sees every frame (its tracks and stamps go on as without the test), and the
+    first repeat after a flow without features (e.g. the first view after a black frame) is
+    tracked as usual, so a camera that comes back while the robot stands still is seen again.
+
     Args:
         config: Feature tracker options.
     """
 
     def __init__(self, config: TrackerConfig | None = None) -> None:
         self._tracker = FeatureTracker(config=config)
+        self._previous: npt.NDArray[np.generic] | None = None
+        self._measured = False  # the latest flow returned saw features
+        self._repeated = False
 
     @property
     def tracker(self) -> FeatureTracker:
         """The feature tracker (its ``stats``)."""
         return self._tracker
 
+    @property
+    def repeated(self) -> bool:
+        """Whether the latest frame was a repeat of the previous one that gave no flow."""
+        return self._repeated
+
     def reset(self) -> None:
         """Forget the previous frame: the next one starts new tracks (and gives no flow)."""
         self._tracker.reset()
+        self._previous = None
+        self._measured = False
+        self._repeated = False
 
     def update(self, frame: npt.NDArray[np.generic], stamp_s: float) -> FlowField | None:
         """Flow from the previous frame to this one, float32-rounded; None for the first.
 
+        None too for a repeated frame (class docstring).
+
         Raises:
             InputError: For a frame the tracker cannot use (see :class:`FeatureTracker`).
         """
+        previous = self._previous
+        repeated = (
+            self._measured
+            and previous is not None
+            and isinstance(frame, np.ndarray)
+            and frame.shape == previous.shape
+            and frame.dtype == previous.dtype
+            and np.array_equal(frame, previous)
+        )
         flow = self._tracker.update(frame, stamp_s)
+        self._repeated = repeated
+        if repeated:
+            return None
+        self._previous = np.array(frame, copy=True)
+        self._measured = flow is not None and flow.size > 0
         return None if flow is None else flow_at_wire_precision(flow)
 
 

@@ -13,6 +13,7 @@ when the time limit is reached without termination (never both).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import operator
 import os
@@ -23,6 +24,7 @@ import numpy.typing as npt
 
 from taunav.errors import ConfigError, InputError, WorldError
 from taunav.sim.camera import CameraConfig
+from taunav.sim.faults import ActiveFaults, active_faults
 from taunav.sim.geometry import (
     CONTACT_TOLERANCE_M,
     Obstacles,
@@ -38,7 +40,14 @@ from taunav.sim.robot import (
     step_robot,
     wrap_angle_rad,
 )
-from taunav.sim.sensor import Sensor, SensorConfig, SensorEffects, average_exposure, resolve_sensor
+from taunav.sim.sensor import (
+    FrameEffects,
+    Sensor,
+    SensorConfig,
+    SensorEffects,
+    average_exposure,
+    resolve_sensor,
+)
 from taunav.sim.world import Pose2D, World, load_world, random_start
 from taunav.types import Command, check_command
 
@@ -64,6 +73,9 @@ DEFAULT_SEED = 0
 _BOUND_SLACK_M = 1e-9
 
 UInt8Image = npt.NDArray[np.uint8]
+
+#: No camera fault active.
+_NO_FAULTS = ActiveFaults()
 
 
 class FrameRenderer(Protocol):
@@ -138,6 +150,11 @@ class NavEnv:
     A dropped frame returns the last delivered image again with `info["frame_dropped"] = True`;
     `info["stamp_s"]` still advances (simulation time) while `info["frame_stamp_s"]` keeps the
     stamp at which the returned image was taken, so a consumer can skip it.
+    Camera faults (``sensor.faults``, `taunav.sim.faults`) act by the frame stamp: during a
+    drop_burst every frame is dropped like that; during a freeze the last delivered image comes
+    again, not flagged, with `frame_stamp_s` the new stamp (a stuck driver); blackout, occlusion
+    and exposure steps change the light before the sensor's noise. `info["sensor_faults"]`
+    names the faults active at the frame (their `FaultKind` values, e.g. ``("blackout",)``).
 
     `info` keys: `pose` (Pose2D), `x_m`, `y_m`, `theta_rad`, `stamp_s`, `frame_stamp_s`,
     `frame_index`, `frame_dropped`, `collided`, `goal_reached`, `min_clearance_m` (footprint to
@@ -146,7 +163,7 @@ class NavEnv:
     `yaw_rate_radps`, `lateral_speed_mps` (the velocity applied during the last physics step),
     `command` (the Command requested; None at reset), `physics_steps` (taken this frame),
     `ground_truth` (GroundTruthAccessor: call it for the renderer's ground truth at `pose`),
-    `frame_rendered` (False when `step(..., render=False)` made no new image).
+    `frame_rendered` (False when `step(..., render=False)` made no new image), `sensor_faults`.
 
     Args:
         world: The world to drive in.
@@ -231,6 +248,7 @@ class NavEnv:
         self._frame_index = 0
         self._frame_stamp_s = 0.0
         self._last_frame: UInt8Image | None = None
+        self._faults = _NO_FAULTS  # active at the latest frame
         self._collided = False
         self._goal_reached = False
         self._truncated = False
@@ -503,6 +521,7 @@ class NavEnv:
         """The last frame again (read-only), with this frame's sensor draws taken and dropped."""
         if self._sensor.enabled and self._sensor_rng is not None:
             self._sensor_stage.draw(self._sensor_rng, can_drop=self._last_frame is not None)
+        self._faults = self._active_faults()
         last = self._last_frame
         if last is None:  # reset always renders; kept for type narrowing
             msg = "NavEnv.step: no frame yet; call reset() first"
@@ -511,16 +530,30 @@ class NavEnv:
         view.setflags(write=False)
         return view
 
+    def _active_faults(self) -> ActiveFaults:
+        if not self._sensor.faults:
+            return _NO_FAULTS
+        return active_faults(self._sensor.faults, self._frame_index / self._rate_hz)
+
     def _capture(self, state: RobotState, *, can_drop: bool) -> tuple[UInt8Image, bool]:
         stamp_s = self._frame_index / self._rate_hz
-        if not self._sensor.enabled or self._sensor_rng is None:
+        faults = self._faults = self._active_faults()
+        if not faults.any and (not self._sensor.enabled or self._sensor_rng is None):
             frame = self._render(state.pose)
         else:
-            effects = self._sensor_stage.draw(
-                self._sensor_rng, can_drop=can_drop and self._last_frame is not None
-            )
-            if effects.dropped and self._last_frame is not None:
-                return self._last_frame.copy(), True
+            effects = FrameEffects()
+            if self._sensor.enabled and self._sensor_rng is not None:
+                # Drawn at every frame, faulty or not, so a fault shifts no later draw.
+                effects = self._sensor_stage.draw(
+                    self._sensor_rng, can_drop=can_drop and self._last_frame is not None
+                )
+            last = self._last_frame
+            if last is not None and (effects.dropped or faults.dropped):
+                return last.copy(), True
+            if last is not None and faults.frozen:
+                # A stuck driver: the same image again, stamped now.
+                self._frame_stamp_s = stamp_s
+                return last.copy(), False
             if self._sensor.blurs:
                 # The exposure ends at the frame stamp; poses before it follow the arc of the
                 # last applied velocity backwards (exact within the last physics step).
@@ -537,6 +570,9 @@ class NavEnv:
                 exposure: npt.NDArray[np.floating[Any]] | UInt8Image = average_exposure(renders)
             else:
                 exposure = self._render(state.pose)
+            if faults.changes_light:
+                exposure = faults.expose(exposure)
+                effects = dataclasses.replace(effects, gain=effects.gain * faults.gain)
             frame = self._sensor_stage.expose(exposure, effects)
         self._last_frame = frame
         self._frame_stamp_s = stamp_s
@@ -572,6 +608,7 @@ class NavEnv:
             "command": command,
             "physics_steps": physics_steps,
             "ground_truth": GroundTruthAccessor(self._renderer, pose),
+            "sensor_faults": tuple(kind.value for kind in self._faults.kinds),
         }
 
 
