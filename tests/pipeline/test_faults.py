@@ -31,7 +31,7 @@ def test_a_repeat_after_a_measurement_gives_no_flow() -> None:
     # The tracker saw the repeats (its stamp went on), so the next view is one frame on.
     after = stage.update(c, 4 * DT_S)
     assert after is not None
-    assert not stage.repeated
+    assert [stage.repeated] == [False]  # (a list: mypy narrowed the property above)
     assert after.dt_s == 4 * DT_S - 3 * DT_S
     assert after.size > 50
 
