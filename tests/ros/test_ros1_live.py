@@ -781,7 +781,7 @@ def test_same_recorded_frames_give_run_and_replay_s_commands(
     ns = f"/same_{kind}"
     quiet = "_ros/tick_hz:=1.0"  # the safety timer only repeats stops before the first flow
     if kind == "combined":
-        graph.node("combined", f"__ns:={ns}", quiet)
+        graph.node("combined", f"__ns:={ns}", quiet, "_ros/publish_taus:=true")
     else:
         graph.node("flow", f"__ns:={ns}")
         graph.node("tau", f"__ns:={ns}")
