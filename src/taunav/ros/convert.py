@@ -67,7 +67,10 @@ def split_stamp(stamp_s: float) -> tuple[int, int]:
     Raises:
         InputError: If the stamp is not a finite number >= 0.
     """
-    stamp = float(stamp_s)
+    try:
+        stamp = float(stamp_s)
+    except (TypeError, ValueError, OverflowError):
+        stamp = math.nan
     if not (math.isfinite(stamp) and stamp >= 0.0):
         msg = f"stamp_s: expected a finite time >= 0 s, got {stamp_s!r}"
         raise InputError(msg)
@@ -83,7 +86,7 @@ def _as_int(owner: str, name: str, value: object) -> int:
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
         try:
             number = float(value)  # type: ignore[arg-type]  # checked below
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):
             number = math.nan
         if not (math.isfinite(number) and number == int(number)):
             msg = f"{owner}.{name}: expected an integer, got {value!r}"
@@ -95,7 +98,7 @@ def _as_int(owner: str, name: str, value: object) -> int:
 def _as_float(owner: str, name: str, value: object) -> float:
     try:
         return float(value)  # type: ignore[arg-type]  # any number-like field of a message
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):  # OverflowError: an int beyond float range
         msg = f"{owner}.{name}: expected a number, got {value!r}"
         raise InputError(msg) from None
 
@@ -103,6 +106,10 @@ def _as_float(owner: str, name: str, value: object) -> float:
 def _as_bytes(owner: str, value: object) -> bytes:
     if isinstance(value, bytes):
         return value
+    if isinstance(value, int | float | np.number):
+        # bytes(n) of an integer is n zero bytes: a corrupt field must not allocate gigabytes.
+        msg = f"{owner}.data: expected bytes, got {type(value).__name__} {value!r}"
+        raise InputError(msg)
     try:
         # bytearray, memoryview, array.array('B') (rclpy), numpy uint8 arrays, lists of ints.
         data: bytes = bytes(value)  # type: ignore[call-overload]  # any buffer or int iterable
@@ -281,7 +288,7 @@ def _as_float32(owner: str, name: str, value: object) -> Float32Array:
         # A value beyond float32 becomes inf, which flow_from_wire drops: no warning needed.
         with np.errstate(over="ignore"):
             array = np.array(value, dtype=np.float32).reshape(-1)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):  # OverflowError: an int beyond float range
         msg = f"{owner}.{name}: expected a sequence of numbers, got {type(value).__name__}"
         raise InputError(msg) from None
     array.setflags(write=False)
