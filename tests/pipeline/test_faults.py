@@ -66,12 +66,14 @@ def test_the_first_view_after_a_black_frame_is_tracked_at_rest() -> None:
     assert not stage.repeated
 
 
-def test_reset_forgets_the_previous_frame() -> None:
-    a, b = frames(2)
+def test_a_repeat_across_a_reset_is_still_a_repeat() -> None:
+    # Frames skipped in an act phase reset the tracks; a frozen camera delivers the same view
+    # after the gap, which must not count as a fresh measurement.
+    a, b, c = frames(3)
     stage = FlowStage()
     stage.update(a, 0.0)
-    stage.update(b, DT_S)
+    assert stage.update(b, DT_S) is not None
     stage.reset()
-    assert stage.update(b.copy(), 2 * DT_S) is None  # a new start, not a repeat
-    assert not stage.repeated
-    assert stage.update(b.copy(), 3 * DT_S) is not None  # nothing measured since the reset
+    assert stage.update(b.copy(), 5 * DT_S) is None
+    assert stage.repeated
+    assert stage.update(c, 6 * DT_S) is not None  # a new view: tracked (after the reset)

@@ -114,10 +114,13 @@ class FlowStage:
         return self._repeated
 
     def reset(self) -> None:
-        """Forget the previous frame: the next one starts new tracks (and gives no flow)."""
+        """Forget the previous frame: the next one starts new tracks (and gives no flow).
+
+        The repeat test still compares the next frame with the last one seen: a camera that
+        moved on through a gap (frames skipped while turning) delivers a new view, a frozen
+        one the same.
+        """
         self._tracker.reset()
-        self._previous = None
-        self._measured = False
         self._repeated = False
 
     def update(self, frame: npt.NDArray[np.generic], stamp_s: float) -> FlowField | None:
