@@ -42,6 +42,9 @@ _DEFAULT_WALL_HEIGHT_M: Final = 2.5
 _DEFAULT_BOX_HEIGHT_M: Final = 1.0
 _DEFAULT_CEILING_HEIGHT_M: Final = 2.5
 _LENGTH_EPS_M: Final = 1e-6
+#: Largest coordinate or length a world may use: 1000 km. Geometry squares lengths (clearance,
+#: segment crossings), so a coordinate of 1e200 m overflowed to inf and then NaN.
+_MAX_EXTENT_M: Final = 1e6
 
 
 class _FieldError(WorldError):
@@ -65,8 +68,13 @@ def _check_number(
     low: float | None = None,
     high: float | None = None,
     low_open: bool = False,
+    within: float | None = _MAX_EXTENT_M,
 ) -> float:
-    """Return value as a finite float within [low, high] (or (low, high] when low_open)."""
+    """Return value as a finite float within [low, high] (or (low, high] when low_open).
+
+    ``within`` bounds ``|value|`` besides (default: the largest world extent, so no geometry
+    overflows); its message is separate, as it is a sanity bound rather than the domain.
+    """
     if low is not None and high is not None:
         expected = f"a number in {'(' if low_open else '['}{low:g}, {high:g}]"
     elif low is not None:
@@ -75,11 +83,17 @@ def _check_number(
         expected = "a number"
     if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
         raise _FieldError(owner, name, f"expected {expected}, got {_got(value)}")
-    number = float(value)
+    try:
+        number = float(value)
+    except OverflowError:  # an integer beyond float range (YAML reads 400 digits as an int)
+        number = math.inf
     below = low is not None and (number <= low if low_open else number < low)
     above = high is not None and number > high
     if not math.isfinite(number) or below or above:
         raise _FieldError(owner, name, f"expected {expected}, got {_got(value)}")
+    if within is not None and abs(number) > within:
+        detail = f"expected {expected} within +-{within:g}, got {_got(value)}"
+        raise _FieldError(owner, name, detail)
     return number
 
 
@@ -96,10 +110,11 @@ def _check_int(owner: str, name: str, value: object, *, low: int, high: int | No
 def _check_point(owner: str, name: str, value: object) -> tuple[float, float]:
     try:
         array = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):  # OverflowError: an int beyond float range
         array = np.empty(0)
-    if array.shape != (2,) or not np.all(np.isfinite(array)):
-        raise _FieldError(owner, name, f"expected a point [x, y] of finite numbers, got {value!r}")
+    if array.shape != (2,) or not np.all(np.abs(array) <= _MAX_EXTENT_M):  # NaN fails too
+        detail = f"expected a point [x, y] of numbers within +-{_MAX_EXTENT_M:g}, got {value!r}"
+        raise _FieldError(owner, name, detail)
     return (float(array[0]), float(array[1]))
 
 
@@ -187,13 +202,14 @@ def _check_polyline(owner: str, name: str, value: object) -> tuple[tuple[float, 
     """Validate a wall polyline: >= 2 finite points, no zero-length segment, no self-crossing."""
     try:
         array = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):  # OverflowError: an int beyond float range
         array = np.empty(0)
     if array.ndim != 2 or array.shape[1] != 2 or array.shape[0] < 2:
         detail = f"expected a list of at least 2 points [x, y], got {value!r}"
         raise _FieldError(owner, name, detail)
-    if not np.all(np.isfinite(array)):
-        raise _FieldError(owner, name, f"expected finite numbers, got {value!r}")
+    if not np.all(np.abs(array) <= _MAX_EXTENT_M):  # NaN fails too
+        detail = f"expected finite numbers within +-{_MAX_EXTENT_M:g} m, got {value!r}"
+        raise _FieldError(owner, name, detail)
     lengths = np.hypot(*np.diff(array, axis=0).T)
     for index in np.flatnonzero(lengths <= _LENGTH_EPS_M):
         detail = (
@@ -331,7 +347,12 @@ class Goal:
 
     def __post_init__(self) -> None:
         for name in ("x_m", "y_m"):
-            object.__setattr__(self, name, _check_number("Goal", name, getattr(self, name)))
+            value = _check_number(
+                "Goal",
+                name,
+                getattr(self, name),
+            )
+            object.__setattr__(self, name, value)
         radius = _check_number("Goal", "radius_m", self.radius_m, low=0.0, low_open=True)
         object.__setattr__(self, "radius_m", radius)
 
@@ -371,6 +392,7 @@ class World:
             object.__setattr__(self, "centreline", line)
         limit = _check_number("World", "time_limit_s", self.time_limit_s, low=0.0, low_open=True)
         object.__setattr__(self, "time_limit_s", limit)
+        _check_point("World", "start", (self.start.x_m, self.start.y_m))
         clearance, nearest = clearance_and_owner(self, np.array([[self.start.x_m, self.start.y_m]]))
         if clearance[0] < START_CLEARANCE_M:
             where = "inside" if clearance[0] < 0.0 else f"{clearance[0]:.2f} m from"
