@@ -40,7 +40,7 @@ coordinates = st.one_of(
     st.sampled_from([1e200, -1e300, 10**400, 2e6]),  # beyond any world, beyond float range
 )
 lengths = st.floats(0.05, 12.0)
-_TEXTURE_VALUES = {
+_TEXTURE_VALUES: dict[str, dict[str, st.SearchStrategy[Any]]] = {
     "bernoulli": {"p": st.floats(0, 1), "cell_m": lengths, "seed": st.integers(0, 99)},
     "uniform": {"gray": st.integers(0, 255)},
     "checker": {"cell_m": lengths},
@@ -51,7 +51,8 @@ _TEXTURE_VALUES = {
 @st.composite
 def textures(draw: st.DrawFn) -> dict[str, Any]:
     kind = draw(st.sampled_from(sorted(_TEXTURE_VALUES)))
-    return {"kind": kind, **draw(st.fixed_dictionaries({}, optional=_TEXTURE_VALUES[kind]))}
+    empty: dict[str, st.SearchStrategy[Any]] = {}
+    return {"kind": kind, **draw(st.fixed_dictionaries(empty, optional=_TEXTURE_VALUES[kind]))}
 
 
 @st.composite
@@ -59,6 +60,7 @@ def valid_worlds(draw: st.DrawFn) -> dict[str, Any]:
     """A room (two walls or a closed rectangle) with pillars and boxes inside: mostly valid."""
     width, length = draw(st.floats(1.0, 8.0)), draw(st.floats(2.0, 30.0))
     corners = [[0.0, -width / 2], [length, -width / 2], [length, width / 2], [0.0, width / 2]]
+    walls: list[dict[str, Any]]
     if draw(st.booleans()):
         walls = [{"points": [*corners, corners[0]], "texture": draw(textures())}]
     else:
