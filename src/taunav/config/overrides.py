@@ -170,7 +170,7 @@ def _coerce_number(key: str, value: Any, *, integer: bool) -> float | int:
     if not isinstance(value, bool):
         try:
             number = float(value)
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):  # OverflowError: a 400-digit integer
             number = math.nan
     if not math.isfinite(number) or (integer and number != int(number)):
         msg = f"{key}: expected {what}, got {value!r}"
