@@ -74,6 +74,10 @@ __all__ = ["load_sweep_spec", "sweep_spec_from_dict"]
 
 _TOP_KEYS: Final = ("name", "description", "worlds", "seeds", "config", "grid", "random")
 _RANDOM_KEYS: Final = ("samples", "seed", "params")
+#: Most episodes one spec may ask for (worlds x grid points x random samples x seeds): far above
+#: any study (the bundled examples ask for a few hundred), far below what would exhaust memory
+#: while the tasks are listed (``seeds: 1000000000`` did, before any episode ran).
+MAX_RUNS: Final = 100_000
 
 
 def _suggest(name: str, options: Sequence[str]) -> str:
@@ -267,6 +271,8 @@ class _Parser:
         if isinstance(raw, int) and not isinstance(raw, bool):
             if raw < 1:
                 raise self.fail("seeds", f"expected a count >= 1 or a list of seeds, got {raw}")
+            if raw > MAX_RUNS:
+                raise self.fail("seeds", f"expected a count <= {MAX_RUNS}, got {raw}")
             return tuple(range(raw))
         if isinstance(raw, list) and raw:
             for value in raw:
@@ -300,8 +306,13 @@ class _Parser:
             if key not in _RANDOM_KEYS:
                 raise self.fail(f"random.{key}", f"unknown key{_suggest(str(key), _RANDOM_KEYS)}")
         samples = raw.get("samples")
-        if isinstance(samples, bool) or not isinstance(samples, int) or samples < 1:
-            raise self.fail("random.samples", f"expected an integer >= 1, got {samples!r}")
+        if (
+            isinstance(samples, bool)
+            or not isinstance(samples, int)
+            or not 1 <= samples <= MAX_RUNS
+        ):
+            detail = f"expected an integer in [1, {MAX_RUNS}], got {samples!r}"
+            raise self.fail("random.samples", detail)
         seed = raw.get("seed", 0)
         if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
             raise self.fail("random.seed", f"expected an integer >= 0, got {seed!r}")
@@ -430,11 +441,20 @@ def sweep_spec_from_dict(
         if not isinstance(value, str):
             raise parser.fail(field_name, f"expected a string, got {value!r}")
     worlds = parser.worlds(data["worlds"])
+    seeds = parser.seeds(data["seeds"])
+    counts = [len(worlds), *(len(values) for _, values in grid),
+              1 if random is None else random.samples, len(seeds)]  # fmt: skip
+    if math.prod(counts) > MAX_RUNS:
+        detail = (
+            f"{' x '.join(map(str, counts))} (worlds x grid values x random samples x seeds) = "
+            f"{math.prod(counts)} runs; expected at most {MAX_RUNS}"
+        )
+        raise parser.fail("seeds", detail)
     swept = [k for k, _ in grid] + ([s.key for s in random.params] if random else [])
     if "world.p" in swept:
         _check_world_p(parser, worlds)
     spec = SweepSpec(
-        name=name, description=description, worlds=worlds, seeds=parser.seeds(data["seeds"]),
+        name=name, description=description, worlds=worlds, seeds=seeds,
         config=config, grid=grid, random=random, source=source,
     )  # fmt: skip
     spec.tasks()  # every combination is valid, or this names the first that is not
