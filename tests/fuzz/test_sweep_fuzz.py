@@ -24,10 +24,11 @@ EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "sweeps"
 SPECS = {path.stem: yaml.safe_load(path.read_text(encoding="utf-8"))
          for path in sorted(EXAMPLES.glob("*.yaml"))}  # fmt: skip
 #: Values that stress the sweep's own checks: counts, families, distributions.
-_SPECIAL = st.sampled_from([0, -1, 1, 2, 10**9, 2**70, 1.5, [], {}, "corridor", "corridr",
-                            {"family": "corridor"}, {"family": "bend", "width_m": [1, 2]},
-                            {"uniform": [0, 1]}, {"log_uniform": [0, 1]}, {"choice": []},
-                            [0.1, 0.1], [1, "x"], None, True])  # fmt: skip
+_SPECIAL: st.SearchStrategy[Any] = st.sampled_from([
+    0, -1, 1, 2, 10**9, 2**70, 1.5, [], {}, "corridor", "corridr", None, True,
+    {"family": "corridor"}, {"family": "bend", "width_m": [1, 2]}, {"uniform": [0, 1]},
+    {"log_uniform": [0, 1]}, {"choice": []}, [0.1, 0.1], [1, "x"],
+])  # fmt: skip
 
 
 def _paths(data: Any, prefix: tuple[Any, ...] = ()) -> list[tuple[Any, ...]]:
@@ -43,7 +44,7 @@ def _paths(data: Any, prefix: tuple[Any, ...] = ()) -> list[tuple[Any, ...]]:
 @st.composite
 def specs(draw: st.DrawFn) -> dict[str, Any]:
     """An example spec (kept small: few seeds) with up to three mutations."""
-    data = copy.deepcopy(SPECS[draw(st.sampled_from(sorted(SPECS)))])
+    data: dict[str, Any] = copy.deepcopy(SPECS[draw(st.sampled_from(sorted(SPECS)))])
     data["seeds"] = draw(st.sampled_from([1, 2, [0, 3]]))
     for _ in range(draw(st.integers(0, 3))):
         path = draw(st.sampled_from(_paths(data)))
