@@ -51,6 +51,10 @@ def _read_errors() -> tuple[type[BaseException], ...]:
         KeyError,
         IndexError,
         AssertionError,
+        # A corrupt length field (an MCAP record claiming exabytes) makes the reader ask for
+        # that much memory at once: refused at once (nothing was allocated), so it is the
+        # file's fault, not the machine's.
+        MemoryError,
     )
 
 
