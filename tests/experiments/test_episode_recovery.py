@@ -81,15 +81,33 @@ def test_sensor_noise_in_the_straight_corridor_no_longer_deadlocks(seed: int) ->
     assert metrics.time_s < 60.0
 
 
+#: The tracker before its noise measures (docs/perception.md): no noise floors, no flow
+#: significance, no exposure compensation.
+OLD_PERCEPTION = {
+    "perception.noise_eig_factor": 0.0,
+    "perception.noise_fast_factor": 0.0,
+    "perception.flow_significance": 0.0,
+    "perception.exposure_compensation": False,
+}
+#: The controller without its recovery and plausibility test.
+NO_RECOVERY = {"recovery.enabled": False, "recovery.confirm_count": 1, "sim.time_limit_s": 30.0}
+
+
 def test_the_old_behaviour_deadlocked_under_the_same_noise() -> None:
-    # The pin of the issue: with the recovery off and no plausibility test the same run stops
-    # for good at a phantom (outcome blocked by the trajectory rule: it stood still for the
-    # last 10 s of the time limit).
-    config = run_config({
-        **REDUCED, **NOISY, "recovery.enabled": False, "recovery.confirm_count": 1,
-        "sim.time_limit_s": 30.0,
-    })  # fmt: skip
+    # The pin of the issue: with the old tracker, the recovery off and no plausibility test,
+    # the same run stops for good at a phantom (outcome blocked by the trajectory rule: it
+    # stood still for the last 10 s of the time limit).
+    config = run_config({**REDUCED, **NOISY, **OLD_PERCEPTION, **NO_RECOVERY})
     metrics = run_episode("corridor", seed=0, config=config, plots=False)
     assert metrics.outcome == "blocked"
     assert metrics.truncated
     assert not metrics.goal_reached
+
+
+def test_the_noise_measures_alone_remove_the_phantom() -> None:
+    # The same run with today's tracker and still no recovery: the far centre's flow is below
+    # LK's noise, so its cells give no taus, no obstacle is seen and the robot drives through.
+    config = run_config({**REDUCED, **NOISY, **NO_RECOVERY, "sim.time_limit_s": 60.0})
+    metrics = run_episode("corridor", seed=0, config=config, plots=False)
+    assert metrics.outcome == "goal"
+    assert not metrics.collided

@@ -6,9 +6,11 @@
 taunav_flow:
   perception:
     detector: orb  # ORB (default, thesis), FAST or SHI_TOMASI.
+    exposure_compensation: true  # TRACKED: before LK, scale each frame to the previous frame's mean gray level, so that an auto-exposure change between the two (a global gain) is not read as motion. LK assumes constant brightness; an 8 % gain step biases the flow of every edge.
     fast_threshold: 20  # FAST (and ORB's internal FAST) intensity threshold, 1-254.
     fb_check: local  # TRACKED: kind of forward-backward check (FbCheck).
     fb_threshold_px: 0.5  # TRACKED: largest forward-backward error kept, > 0.
+    flow_significance: 3.0  # TRACKED: drop a feature whose displacement from the previous frame is less than this many standard deviations of LK's error at its window (from the noise sigma and the window's texture: NOISE_FLOW_STD x sigma / sqrt(min eigenvalue)). Such a displacement cannot tell a far point from a still one, and the noise only adds to its length, so its tau would read too small: the phantom centre taus of a far view. 0 = off. Default 3 (a still feature passes in 1.1 % of frames).
     # lk_epsilon_px:  # None = 0.03 in both modes (the reference's value).
     # lk_max_iterations:  # None = 10 in both modes (the reference's value).
     # lk_max_level:  # OpenCV maxLevel; None = 3 in both modes (the reference's value).
@@ -17,6 +19,9 @@ taunav_flow:
     max_features: [250, 150, 250]  # Feature budget per vertical strip, left to right; its length is the number of equal-width strips. Default (250, 150, 250), thesis fig. 5.1.
     min_distance_px: 5  # TRACKED: new features keep at least this Chebyshev distance from existing tracks; SHI_TOMASI also uses it as minDistance between corners.
     mode: tracked  # THESIS (re-detect every frame) or TRACKED (keep tracks; default).
+    noise_eig_factor: 3.0  # TRACKED: LK drops a feature whose window's texture is not clearly above the noise's: minEigThreshold is raised to this factor times the smallest eigenvalue a window of pure noise gives (NOISE_MIN_EIG_PER_GRAY2 x sigma^2; its 99th percentile is 2x that). Such windows are corners the detector found in the noise of a uniform surface, and their random flow gives small, phantom taus. 0 = off. Default 3.
+    noise_fast_factor: 6.0  # TRACKED, ORB and FAST: the detector's intensity threshold is raised to at least this factor times the noise sigma, so that it does not spend its budget on noise corners LK would drop. 0 = off. Default 6.
+    # noise_std_gray:  # The camera's pixel noise, standard deviation in gray levels, >= 0; None (default) = measured on every frame (:func:`~taunav.perception.noise. estimate_noise_std`). It sets the two noise floors below.
     orb_levels: 8  # ORB: pyramid levels of the detector (OpenCV nlevels), 1-16; default 8, OpenCV's and the reference's value. Fewer levels detect faster and find fewer coarse-scale features.
     redetect_fraction: 0.5  # TRACKED: re-detect a strip when it holds fewer tracks than this fraction of its budget; in (0, 1].
     redetect_interval_frames: 10  # TRACKED: a strip below redetect_fraction of its budget that still holds at least redetect_fraction of the tracks its last detection left it with (the texture there cannot fill the budget) is topped up only every this many frames; 1 = on every frame it is low. Sparse textures (the thesis's p = 0.05 walls) keep every strip below half its budget, and detecting there on every frame costs a full detector pass for a handful of new features.
@@ -143,9 +148,11 @@ taunav_combined:
     pass_s: 2.0  # Length of the pass state, seconds, >= 0.
   perception:
     detector: orb  # ORB (default, thesis), FAST or SHI_TOMASI.
+    exposure_compensation: true  # TRACKED: before LK, scale each frame to the previous frame's mean gray level, so that an auto-exposure change between the two (a global gain) is not read as motion. LK assumes constant brightness; an 8 % gain step biases the flow of every edge.
     fast_threshold: 20  # FAST (and ORB's internal FAST) intensity threshold, 1-254.
     fb_check: local  # TRACKED: kind of forward-backward check (FbCheck).
     fb_threshold_px: 0.5  # TRACKED: largest forward-backward error kept, > 0.
+    flow_significance: 3.0  # TRACKED: drop a feature whose displacement from the previous frame is less than this many standard deviations of LK's error at its window (from the noise sigma and the window's texture: NOISE_FLOW_STD x sigma / sqrt(min eigenvalue)). Such a displacement cannot tell a far point from a still one, and the noise only adds to its length, so its tau would read too small: the phantom centre taus of a far view. 0 = off. Default 3 (a still feature passes in 1.1 % of frames).
     # lk_epsilon_px:  # None = 0.03 in both modes (the reference's value).
     # lk_max_iterations:  # None = 10 in both modes (the reference's value).
     # lk_max_level:  # OpenCV maxLevel; None = 3 in both modes (the reference's value).
@@ -154,6 +161,9 @@ taunav_combined:
     max_features: [250, 150, 250]  # Feature budget per vertical strip, left to right; its length is the number of equal-width strips. Default (250, 150, 250), thesis fig. 5.1.
     min_distance_px: 5  # TRACKED: new features keep at least this Chebyshev distance from existing tracks; SHI_TOMASI also uses it as minDistance between corners.
     mode: tracked  # THESIS (re-detect every frame) or TRACKED (keep tracks; default).
+    noise_eig_factor: 3.0  # TRACKED: LK drops a feature whose window's texture is not clearly above the noise's: minEigThreshold is raised to this factor times the smallest eigenvalue a window of pure noise gives (NOISE_MIN_EIG_PER_GRAY2 x sigma^2; its 99th percentile is 2x that). Such windows are corners the detector found in the noise of a uniform surface, and their random flow gives small, phantom taus. 0 = off. Default 3.
+    noise_fast_factor: 6.0  # TRACKED, ORB and FAST: the detector's intensity threshold is raised to at least this factor times the noise sigma, so that it does not spend its budget on noise corners LK would drop. 0 = off. Default 6.
+    # noise_std_gray:  # The camera's pixel noise, standard deviation in gray levels, >= 0; None (default) = measured on every frame (:func:`~taunav.perception.noise. estimate_noise_std`). It sets the two noise floors below.
     orb_levels: 8  # ORB: pyramid levels of the detector (OpenCV nlevels), 1-16; default 8, OpenCV's and the reference's value. Fewer levels detect faster and find fewer coarse-scale features.
     redetect_fraction: 0.5  # TRACKED: re-detect a strip when it holds fewer tracks than this fraction of its budget; in (0, 1].
     redetect_interval_frames: 10  # TRACKED: a strip below redetect_fraction of its budget that still holds at least redetect_fraction of the tracks its last detection left it with (the texture there cannot fill the budget) is topped up only every this many frames; 1 = on every frame it is low. Sparse textures (the thesis's p = 0.05 walls) keep every strip below half its budget, and detecting there on every frame costs a full detector pass for a handful of new features.

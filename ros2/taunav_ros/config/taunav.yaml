@@ -1,16 +1,18 @@
 # Every parameter of taunav's ROS 2 nodes at its default; a test keeps it in step.
 # Regenerate: python -m taunav.ros.ros2.parameters > ros2/taunav_ros/config/taunav.yaml
 # Optional keys unset by default (set them to a value to use one) are listed per node.
-#   optical_flow: perception.lk_epsilon_px, perception.lk_max_iterations, perception.lk_max_level, perception.lk_window_px
-#   combined: perception.lk_epsilon_px, perception.lk_max_iterations, perception.lk_max_level, perception.lk_window_px
+#   optical_flow: perception.lk_epsilon_px, perception.lk_max_iterations, perception.lk_max_level, perception.lk_window_px, perception.noise_std_gray
+#   combined: perception.lk_epsilon_px, perception.lk_max_iterations, perception.lk_max_level, perception.lk_window_px, perception.noise_std_gray
 #   sim: camera.focal_x_px, camera.focal_y_px, camera.principal_x_px, camera.principal_y_px, sensor.blur_samples, sensor.drop_probability, sensor.exposure_s, sensor.gain_jitter, sensor.gamma, sensor.noise_std_gray, sensor.shading, sensor.shading_falloff_m, sensor.vignetting
 /**/optical_flow:
   ros__parameters:
     perception:
       detector: orb
+      exposure_compensation: true
       fast_threshold: 20
       fb_check: local
       fb_threshold_px: 0.5
+      flow_significance: 3.0
       lk_min_eig_threshold: 0.0001
       max_features:
       - 250
@@ -18,6 +20,8 @@
       - 250
       min_distance_px: 5
       mode: tracked
+      noise_eig_factor: 3.0
+      noise_fast_factor: 6.0
       orb_levels: 8
       redetect_fraction: 0.5
       redetect_interval_frames: 10
@@ -117,9 +121,11 @@
   ros__parameters:
     perception:
       detector: orb
+      exposure_compensation: true
       fast_threshold: 20
       fb_check: local
       fb_threshold_px: 0.5
+      flow_significance: 3.0
       lk_min_eig_threshold: 0.0001
       max_features:
       - 250
@@ -127,6 +133,8 @@
       - 250
       min_distance_px: 5
       mode: tracked
+      noise_eig_factor: 3.0
+      noise_fast_factor: 6.0
       orb_levels: 8
       redetect_fraction: 0.5
       redetect_interval_frames: 10

@@ -115,6 +115,28 @@ class TrackerConfig:
             existing tracks; SHI_TOMASI also uses it as ``minDistance`` between corners.
         fast_threshold: FAST (and ORB's internal FAST) intensity threshold, 1-254.
         shi_tomasi_quality: SHI_TOMASI ``qualityLevel``, in (0, 1).
+        noise_std_gray: The camera's pixel noise, standard deviation in gray levels, >= 0;
+            None (default) = measured on every frame (:func:`~taunav.perception.noise.
+            estimate_noise_std`). It sets the two noise floors below.
+        noise_eig_factor: TRACKED: LK drops a feature whose window's texture is not clearly
+            above the noise's: ``minEigThreshold`` is raised to this factor times the smallest
+            eigenvalue a window of pure noise gives (``NOISE_MIN_EIG_PER_GRAY2`` x sigma^2; its
+            99th percentile is 2x that). Such windows are corners the detector found in the
+            noise of a uniform surface, and their random flow gives small, phantom taus. 0 =
+            off. Default 3.
+        noise_fast_factor: TRACKED, ORB and FAST: the detector's intensity threshold is raised
+            to at least this factor times the noise sigma, so that it does not spend its
+            budget on noise corners LK would drop. 0 = off. Default 6.
+        flow_significance: TRACKED: drop a feature whose displacement from the previous frame
+            is less than this many standard deviations of LK's error at its window (from the
+            noise sigma and the window's texture: ``NOISE_FLOW_STD`` x sigma / sqrt(min
+            eigenvalue)). Such a displacement cannot tell a far point from a still one, and the
+            noise only adds to its length, so its tau would read too small: the phantom centre
+            taus of a far view. 0 = off. Default 3 (a still feature passes in 1.1 % of frames).
+        exposure_compensation: TRACKED: before LK, scale each frame to the previous frame's
+            mean gray level, so that an auto-exposure change between the two (a global gain)
+            is not read as motion. LK assumes constant brightness; an 8 % gain step biases
+            the flow of every edge.
     """
 
     mode: TrackerMode = TrackerMode.TRACKED
@@ -133,6 +155,11 @@ class TrackerConfig:
     min_distance_px: int = 5
     fast_threshold: int = 20
     shi_tomasi_quality: float = 0.01
+    noise_std_gray: float | None = None
+    noise_eig_factor: float = 3.0
+    noise_fast_factor: float = 6.0
+    flow_significance: float = 3.0
+    exposure_compensation: bool = True
 
     def __post_init__(self) -> None:
         mode: object = self.mode  # typed object: callers may pass anything at run time
@@ -184,6 +211,24 @@ class TrackerConfig:
             msg = (
                 "TrackerConfig.shi_tomasi_quality: expected a number in (0, 1), "
                 f"got {self.shi_tomasi_quality!r}"
+            )
+            raise ConfigError(msg)
+        for name in (
+            "noise_std_gray",
+            "noise_eig_factor",
+            "noise_fast_factor",
+            "flow_significance",
+        ):
+            value = getattr(self, name)
+            if value is None and name == "noise_std_gray":
+                continue
+            if not (_is_number(value) and 0.0 <= value <= 1000.0):
+                msg = f"TrackerConfig.{name}: expected a number in [0, 1000], got {value!r}"
+                raise ConfigError(msg)
+        compensation: object = self.exposure_compensation  # object: checked at run time
+        if not isinstance(compensation, bool):
+            msg = (
+                f"TrackerConfig.exposure_compensation: expected true or false, got {compensation!r}"
             )
             raise ConfigError(msg)
 

@@ -37,6 +37,12 @@ import numpy.typing as npt
 
 from taunav.config.perception import Detector, FbCheck, LkParams, TrackerConfig, TrackerMode
 from taunav.errors import ConfigError, InputError
+from taunav.perception.noise import (
+    NOISE_FLOW_STD,
+    NOISE_MIN_EIG_PER_GRAY2,
+    estimate_noise_std,
+    frame_mean_gray,
+)
 from taunav.types import FlowField
 
 __all__ = [
@@ -56,6 +62,18 @@ Points = npt.NDArray[np.float32]
 # Pixels next to a sub-image edge where each detector finds nothing; strips are detected on a
 # sub-image widened by this much so that strip boundaries get features too.
 _DETECTOR_MARGIN_PX: Final = MappingProxyType({"orb": 32, "fast": 4, "shi-tomasi": 4})
+#: Exposure compensation leaves gains closer to 1 than this alone: the mean gray level of a
+#: static exposure still changes by up to 0.3-0.5 % from frame to frame as the view moves
+#: (measured on the benchmark's corridor and L-turn renders at 60 Hz), and scaling by that
+#: content change would itself bias LK. An auto-exposure flicker of 8 % (std of the log gain)
+#: changes the gain by more than this between 96 % of frame pairs.
+_GAIN_DEAD_BAND: Final = 5e-3
+#: Columns and rows of the cells ``flow_significance`` decides in, and the fewest features a
+#: cell needs to decide as a whole.
+_CELL_GRID: Final = (8, 6)
+_MIN_CELL_FEATURES: Final = 5
+#: TrackerStats fields that are not counts.
+_FLOAT_STATS: Final = frozenset({"noise_std_gray", "exposure_gain"})
 
 
 @dataclass(frozen=True)
@@ -71,7 +89,13 @@ class TrackerStats:
         dropped_status: Tracks LK lost (status 0 or a non-finite result).
         dropped_fb: Tracks dropped by the forward-backward check.
         dropped_outside: Tracks that left the image.
+        dropped_still: Tracks whose displacement was within the noise of LK
+            (``flow_significance``).
         last_features: Features in the last FlowField.
+        noise_std_gray: The pixel noise sigma in use for the last frame (configured or
+            measured), gray levels.
+        exposure_gain: TRACKED with exposure compensation: the gain the last frame was scaled
+            by before LK (previous mean / current mean); 1.0 otherwise.
     """
 
     frames: int = 0
@@ -82,7 +106,10 @@ class TrackerStats:
     dropped_status: int = 0
     dropped_fb: int = 0
     dropped_outside: int = 0
+    dropped_still: int = 0
     last_features: int = 0
+    noise_std_gray: float = 0.0
+    exposure_gain: float = 1.0
 
 
 def check_frame(frame: object) -> GrayImage:
@@ -155,11 +182,14 @@ class FeatureTracker:
         self._fast = cv2.FastFeatureDetector.create(
             threshold=self._config.fast_threshold, nonmaxSuppression=True
         )
-        self._stats = {f.name: 0 for f in fields(TrackerStats)}
+        self._stats: dict[str, float] = {f.name: 0 for f in fields(TrackerStats)}
+        self._stats["exposure_gain"] = 1.0
         self._warned_size = False
         self._prev_gray: GrayImage | None = None
         self._prev_pts: Points = np.empty((0, 2), dtype=np.float32)
         self._prev_stamp_s = 0.0
+        self._prev_mean_gray = 0.0
+        self._noise_std = 0.0
         n_strips = len(self._config.max_features)
         # Per strip: tracks left by its last top-up, and frames since (TRACKED re-detection);
         # a strip never detected counts as due.
@@ -174,7 +204,12 @@ class FeatureTracker:
     @property
     def stats(self) -> TrackerStats:
         """What was detected, tracked and dropped so far."""
-        return TrackerStats(**self._stats)
+        ints = {k: int(v) for k, v in self._stats.items() if k not in _FLOAT_STATS}
+        return TrackerStats(
+            **ints,
+            noise_std_gray=float(self._stats["noise_std_gray"]),
+            exposure_gain=float(self._stats["exposure_gain"]),
+        )
 
     @property
     def points_px(self) -> Points:
@@ -239,13 +274,44 @@ class FeatureTracker:
         return self._advance(prev, gray, stamp, dt_s)
 
     def _restart(self, gray: GrayImage, stamp_s: float) -> None:
+        self._measure(gray)
         self._prev_gray = gray
         self._prev_stamp_s = stamp_s
+        self._prev_mean_gray = frame_mean_gray(gray)
         self._prev_pts = self._detect_strips(gray, np.zeros((0, 2), dtype=np.float32))
+
+    @property
+    def _floors(self) -> bool:
+        """Whether the noise floors and exposure compensation apply (TRACKED mode only)."""
+        return self._config.mode is TrackerMode.TRACKED
+
+    def _measure(self, gray: GrayImage) -> None:
+        """The noise sigma of this frame: configured, else measured (TRACKED mode)."""
+        if not self._floors:
+            return
+        known = self._config.noise_std_gray
+        self._noise_std = estimate_noise_std(gray) if known is None else float(known)
+        self._stats["noise_std_gray"] = self._noise_std
+
+    def _compensated(self, gray: GrayImage) -> tuple[GrayImage, float]:
+        """``gray`` scaled to the previous frame's mean gray level, and its mean (unscaled)."""
+        mean = frame_mean_gray(gray)
+        gain = 1.0
+        if self._floors and self._config.exposure_compensation and mean > 0.0:
+            gain = self._prev_mean_gray / mean
+        if abs(gain - 1.0) < _GAIN_DEAD_BAND:
+            gain = 1.0
+        self._stats["exposure_gain"] = gain
+        if gain == 1.0:
+            return gray, mean
+        return np.asarray(cv2.convertScaleAbs(gray, alpha=gain), dtype=np.uint8), mean
 
     def _advance(self, prev: GrayImage, gray: GrayImage, stamp_s: float, dt_s: float) -> FlowField:
         p0 = self._prev_pts
-        p1, ok = self._track(prev, gray, p0)
+        tracked, mean = self._compensated(gray)
+        p1, ok = self._track(prev, tracked, p0)
+        self._measure(gray)
+        self._prev_mean_gray = mean
         height, width = gray.shape
         p1_ok = p1[ok].astype(np.float64)
         velocity = (p1_ok - p0[ok].astype(np.float64)) / dt_s
@@ -270,10 +336,24 @@ class FeatureTracker:
         return field
 
     def _lk(
-        self, src: GrayImage, dst: GrayImage, pts: Points, *, start: Points | None = None
-    ) -> tuple[Points, npt.NDArray[np.bool_]]:
-        """Track ``pts`` from ``src`` to ``dst``; from ``start`` at full resolution if given."""
-        moved, status, _err = cv2.calcOpticalFlowPyrLK(
+        self,
+        src: GrayImage,
+        dst: GrayImage,
+        pts: Points,
+        *,
+        start: Points | None = None,
+        min_eig: bool = False,
+    ) -> tuple[Points, npt.NDArray[np.bool_], npt.NDArray[np.float32] | None]:
+        """Track ``pts`` from ``src`` to ``dst``; from ``start`` at full resolution if given.
+
+        Returns:
+            The tracked points, which are good, and (``min_eig``) each window's minimum
+            eigenvalue in ``src`` (OpenCV's, per pixel of the window).
+        """
+        flags = 0 if start is None else cv2.OPTFLOW_USE_INITIAL_FLOW
+        if min_eig:
+            flags |= cv2.OPTFLOW_LK_GET_MIN_EIGENVALS
+        moved, status, err = cv2.calcOpticalFlowPyrLK(
             src,
             dst,
             pts.reshape(-1, 1, 2),
@@ -281,26 +361,41 @@ class FeatureTracker:
             winSize=self._lk_window,
             maxLevel=self._lk_max_level if start is None else 0,
             criteria=self._lk_criteria,
-            flags=0 if start is None else cv2.OPTFLOW_USE_INITIAL_FLOW,
-            minEigThreshold=self._config.lk_min_eig_threshold,
+            flags=flags,
+            minEigThreshold=self._min_eig_threshold(),
         )
         moved = np.asarray(moved, dtype=np.float32).reshape(-1, 2)
         finite = np.isfinite(moved)
         good = np.asarray(status).reshape(-1).astype(bool) & finite[:, 0] & finite[:, 1]
-        return moved, good
+        eig = np.asarray(err, dtype=np.float32).reshape(-1) if min_eig else None
+        return moved, good, eig
+
+    def _min_eig_threshold(self) -> float:
+        """LK's ``minEigThreshold``: the configured one, raised to the noise floor."""
+        floor = 0.0
+        if self._floors:
+            sigma = self._noise_std
+            floor = self._config.noise_eig_factor * NOISE_MIN_EIG_PER_GRAY2 * sigma * sigma
+        return max(self._config.lk_min_eig_threshold, floor)
+
+    def _fast_threshold(self) -> int:
+        """The FAST threshold: the configured one, raised to the noise floor."""
+        floor = self._config.noise_fast_factor * self._noise_std if self._floors else 0.0
+        return int(min(254, max(self._config.fast_threshold, math.ceil(floor))))
 
     def _track(
         self, prev: GrayImage, cur: GrayImage, p0: Points
     ) -> tuple[Points, npt.NDArray[np.bool_]]:
         if p0.shape[0] == 0 or min(cur.shape) < 2:
             return np.empty((0, 2), dtype=np.float32), np.zeros(0, dtype=bool)
-        p1, ok = self._lk(prev, cur, p0)
+        significance = self._config.flow_significance if self._floors else 0.0
+        p1, ok, eig = self._lk(prev, cur, p0, min_eig=significance > 0.0)
         self._stats["dropped_status"] += int(np.count_nonzero(~ok))
         check = self._config.fb_check
         if self._config.mode is TrackerMode.TRACKED and check is not FbCheck.OFF and ok.any():
             index = np.flatnonzero(ok)
             start = np.ascontiguousarray(p0[index]) if check is FbCheck.LOCAL else None
-            back, back_ok = self._lk(cur, prev, np.ascontiguousarray(p1[index]), start=start)
+            back, back_ok, _ = self._lk(cur, prev, np.ascontiguousarray(p1[index]), start=start)
             error_px = np.hypot(*(back - p0[index]).T)
             bad = ~back_ok | ~(error_px <= self._config.fb_threshold_px)
             ok[index[bad]] = False
@@ -313,7 +408,53 @@ class FeatureTracker:
             & (p1[:, 1] <= height - 1)
         )
         self._stats["dropped_outside"] += int(np.count_nonzero(ok & ~inside))
-        return p1, ok & inside
+        ok &= inside
+        if eig is not None and self._noise_std > 0.0 and ok.any():
+            still = ok & ~self._significant(p0, p1 - p0, eig, significance, ok=ok, shape=cur.shape)
+            self._stats["dropped_still"] += int(np.count_nonzero(still))
+            ok &= ~still
+        return p1, ok
+
+    def _significant(  # the track arrays of one frame
+        self,
+        p0: Points,
+        moved_px: Points,
+        eig: npt.NDArray[np.float32],
+        significance: float,
+        *,
+        ok: npt.NDArray[np.bool_],
+        shape: tuple[int, ...],
+    ) -> npt.NDArray[np.bool_]:
+        """Which features' flow stands out of LK's noise (``flow_significance``).
+
+        LK's error per axis at a window of noise sigma_n is NOISE_FLOW_STD x sigma_n /
+        sqrt(lambda), with lambda the window's minimum eigenvalue less what the noise itself
+        adds to it (:mod:`taunav.perception.noise`); a still feature's displacement over that
+        is Rayleigh-distributed (median 1.18).
+
+        The decision is made per cell of a coarse grid, not per feature: keeping only the
+        features whose own displacement passes would keep those the noise lengthened, and
+        bias the taus of a slowly moving part of the view low, which is the very error to
+        avoid. A cell keeps all its features when the median ratio displacement / sigma
+        reaches ``significance`` x 2 / 3 (2 at the default 3: pure noise gets there in
+        fewer than 1 % of cells of 10 features), and drops them all otherwise; a cell with
+        fewer than ``_MIN_CELL_FEATURES`` features decides per feature at ``significance``
+        (a still feature passes 3 sigma in 1.1 % of frames).
+        """
+        sigma_n = self._noise_std
+        signal = np.maximum(eig.astype(np.float64) - NOISE_MIN_EIG_PER_GRAY2 * sigma_n**2, 1e-12)
+        sigma_px = NOISE_FLOW_STD * sigma_n / np.sqrt(signal)
+        ratio = np.hypot(moved_px[:, 0], moved_px[:, 1]) / sigma_px
+        keep = ratio >= significance
+        height, width = shape[:2]
+        cols = np.clip((p0[:, 0] * _CELL_GRID[0] / width).astype(np.intp), 0, _CELL_GRID[0] - 1)
+        rows = np.clip((p0[:, 1] * _CELL_GRID[1] / height).astype(np.intp), 0, _CELL_GRID[1] - 1)
+        cell = np.where(ok, rows * _CELL_GRID[0] + cols, -1)
+        for index in np.unique(cell[cell >= 0]):
+            members = cell == index
+            if np.count_nonzero(members) >= _MIN_CELL_FEATURES:
+                keep[members] = np.median(ratio[members]) >= significance * 2.0 / 3.0
+        return np.asarray(keep)
 
     def _detect_strips(self, gray: GrayImage, tracks: Points | None) -> Points:
         """Features for the next frame: all strips afresh (tracks None) or topped up."""
@@ -429,8 +570,10 @@ class FeatureTracker:
             if height <= 2 * _DETECTOR_MARGIN_PX["orb"] or sub.shape[1] < 2:
                 return empty
             self._orb.setMaxFeatures(count)
+            self._orb.setFastThreshold(self._fast_threshold())
             keypoints = self._orb.detect(sub, mask)
         else:
+            self._fast.setThreshold(self._fast_threshold())
             keypoints = self._fast.detect(sub, mask)
         if not keypoints:
             return empty
