@@ -81,13 +81,17 @@ def test_the_intact_bags_read_back() -> None:
         assert [frame.shape for _, frame in frames] == [(H, W)] * 5
 
 
-def test_a_length_field_of_exabytes_is_an_input_error(tmp_path: Path) -> None:
-    # The fuzzer's case: the MCAP header record's uint64 length overwritten with 2**62; the
-    # reader asked for 4 EiB at once and a bare MemoryError came out.
+@pytest.mark.parametrize(("length", "error"), [(2**62, "MemoryError"),
+                                               (2**63 + 26, "OverflowError")])  # fmt: skip
+def test_a_length_field_of_exabytes_is_an_input_error(
+    tmp_path: Path, length: int, error: str
+) -> None:
+    # The fuzzers' cases: the MCAP header record's uint64 length overwritten; the reader asked
+    # for 4 EiB at once (a bare MemoryError), or for more than read() takes (OverflowError).
     blob = bytearray(_bag_bytes("ros2-mcap"))
     assert blob[8] == 0x01  # magic (8 bytes), then the header record: opcode 1, uint64 length
-    blob[9:17] = (2**62).to_bytes(8, "little")
+    blob[9:17] = length.to_bytes(8, "little")
     path = tmp_path / "episode.mcap"
     path.write_bytes(bytes(blob))
-    with pytest.raises(InputError, match=r"episode.mcap: cannot read the bag .*MemoryError"):
+    with pytest.raises(InputError, match=rf"episode.mcap: cannot read the bag .*{error}"):
         bag_image_topics(path)

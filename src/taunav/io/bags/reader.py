@@ -53,8 +53,9 @@ def _read_errors() -> tuple[type[BaseException], ...]:
         AssertionError,
         # A corrupt length field (an MCAP record claiming exabytes) makes the reader ask for
         # that much memory at once: refused at once (nothing was allocated), so it is the
-        # file's fault, not the machine's.
+        # file's fault, not the machine's; from 2**63 bytes on, read() cannot even be asked.
         MemoryError,
+        OverflowError,
     )
 
 
