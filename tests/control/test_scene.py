@@ -61,6 +61,15 @@ LOST = RoiTaus.missing()
         # Both sides but only a cross pair: single wall on the side of the far region.
         (RoiTaus(far_left=2.0, right=1.0), Scene.SINGLE_WALL_LEFT),
         (RoiTaus(left=2.0, far_right=1.0), Scene.SINGLE_WALL_RIGHT),
+        # A wall ahead (centre 2.5 <= 3 s) and one side without regions: the opening of a
+        # turn on that side, not a single wall to follow into the end wall.
+        (replace(WALL_RIGHT, centre=2.5), Scene.TURN_LEFT),
+        (replace(WALL_LEFT, centre=2.5), Scene.TURN_RIGHT),
+        # Only a cross pair, wall ahead: towards the side with more room, by the largest valid
+        # tau of each side (3.47 - 1.09 = 2.38 >= 1 s; the l-turn under indoor noise) ...
+        (RoiTaus(left=3.47, centre=2.27, far_right=1.09), Scene.TURN_LEFT),
+        # ... but a single wall as before when the room differs by less than 1 s.
+        (RoiTaus(left=2.0, centre=2.27, far_right=1.5), Scene.SINGLE_WALL_RIGHT),
     ],
 )
 def test_classify(taus: RoiTaus, scene: Scene) -> None:
@@ -103,6 +112,9 @@ def test_applicability() -> None:
     assert not scene_applicable(Scene.SINGLE_WALL_LEFT, WALL_RIGHT)
     assert scene_applicable(Scene.OBSTACLE, LOST)
     assert scene_applicable(Scene.LOST, LOST)
+    # A turn can always act: without a complete pair it turns at the saturated rate.
+    assert scene_applicable(Scene.TURN_LEFT, WALL_RIGHT)
+    assert scene_applicable(Scene.TURN_RIGHT, LOST)
 
 
 def run(sequence: list[RoiTaus], *, config: SceneConfig = CFG) -> list[Scene]:

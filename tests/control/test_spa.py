@@ -416,6 +416,15 @@ def test_choose_yaw_rate_saturates_and_skips_missing_regions() -> None:
     assert choose_yaw_rate(Scene.LOST, turn, laws=laws) == 0.0
 
 
+def test_a_turn_without_a_complete_pair_turns_at_the_saturated_rate() -> None:
+    # The open side of the turn has no regions: k'f (tau_open - tau_wall) with an unbounded
+    # tau_open saturates at yaw_rate_max_radps, towards the turn's side.
+    laws = LawsConfig(yaw_rate_max_radps=0.8)
+    open_left = RoiTaus(centre=2.5, right=3.0, far_right=1.5)
+    assert choose_yaw_rate(Scene.TURN_LEFT, open_left, laws=laws) == 0.8
+    assert choose_yaw_rate(Scene.TURN_RIGHT, RoiTaus(far_left=1.5, centre=2.0), laws=laws) == -0.8
+
+
 tau_or_nan = st.one_of(
     st.just(NAN),
     st.floats(min_value=-1e300, max_value=1e300, allow_nan=False),

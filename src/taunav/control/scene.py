@@ -86,7 +86,7 @@ def _narrower_than_view(taus: RoiTaus, centre_s: float, ratio: float) -> bool:
     return centre_s <= ratio * min(inner)
 
 
-def classify_scene(taus: RoiTaus, *, config: SceneConfig) -> Scene:
+def classify_scene(taus: RoiTaus, *, config: SceneConfig) -> Scene:  # noqa: PLR0911  # the rules
     """The scene one set of region taus shows (no memory; see :func:`update_scene`).
 
     Rules, in order:
@@ -94,9 +94,12 @@ def classify_scene(taus: RoiTaus, *, config: SceneConfig) -> Scene:
     1. No region valid, or no side region and a centre tau above ``obstacle_centre_tau_s``
        (or missing): LOST. No side region but a centre tau at or below it: OBSTACLE.
     2. Exactly one side (far and inner region of that side) has a valid region: SINGLE_WALL
-       on that side.
-    3. Both sides valid but no complete pair (e.g. only far_left and right): SINGLE_WALL on
-       the side whose far region is valid (ch. 8.3 prefers the far region).
+       on that side; but with a centre tau at or below ``turn_centre_tau_s`` (a wall ahead),
+       TURN towards the side without regions (the opening of a turn).
+    3. Both sides valid but no complete pair (e.g. only left and far_right): SINGLE_WALL on
+       the side whose far region is valid (ch. 8.3 prefers the far region); but with a centre
+       tau at or below ``turn_centre_tau_s``, TURN towards the side whose largest valid tau is
+       larger by at least ``turn_imbalance_s``.
     4. Centre tau <= ``obstacle_centre_tau_s``, |imbalance| < ``obstacle_balance_s`` and the
        centre nearer than the view beside it (centre tau <= ``obstacle_inner_ratio`` x the
        smaller valid inner tau): OBSTACLE.
@@ -114,10 +117,23 @@ def classify_scene(taus: RoiTaus, *, config: SceneConfig) -> Scene:
     centre_s = taus.centre if ce else math.inf
     if not (left_ok or right_ok):
         return Scene.OBSTACLE if centre_s <= config.obstacle_centre_tau_s else Scene.LOST
+    # A wall ahead with one side incomplete is the approach to a turn whose opening empties
+    # that side's regions (the far walls beyond an opening are too far, or too faint under
+    # noise, to give taus); following the other wall as a single wall drives into the end
+    # wall (l-turn under sensor.profile=indoor before this rule).
+    near_ahead = centre_s <= config.turn_centre_tau_s
     if left_ok != right_ok:
+        if near_ahead:
+            return Scene.TURN_RIGHT if left_ok else Scene.TURN_LEFT
         return Scene.SINGLE_WALL_LEFT if left_ok else Scene.SINGLE_WALL_RIGHT
     imbalance_s = side_imbalance_s(taus)
     if imbalance_s is None:
+        if near_ahead:
+            room_s = max(t for t in (taus.far_left, taus.left) if not math.isnan(t)) - max(
+                t for t in (taus.far_right, taus.right) if not math.isnan(t)
+            )
+            if abs(room_s) >= config.turn_imbalance_s:
+                return Scene.TURN_LEFT if room_s > 0.0 else Scene.TURN_RIGHT
         return Scene.SINGLE_WALL_LEFT if fl else Scene.SINGLE_WALL_RIGHT
     if (
         centre_s <= config.obstacle_centre_tau_s
@@ -133,11 +149,14 @@ def classify_scene(taus: RoiTaus, *, config: SceneConfig) -> Scene:
 def scene_applicable(scene: Scene, taus: RoiTaus) -> bool:
     """Whether the law of ``scene`` can be evaluated on ``taus`` (its regions are valid).
 
-    Corridor and turns need a complete left/right pair, a single wall a region on its side;
-    the obstacle manoeuvre and lost need nothing.
+    The corridor needs a complete left/right pair, a single wall a region on its side; a turn,
+    the obstacle manoeuvre and lost need nothing (a turn without a complete pair turns at the
+    saturated yaw rate towards its side: its open side has no measurable room left).
     """
-    if scene in (Scene.CORRIDOR, Scene.TURN_LEFT, Scene.TURN_RIGHT):
+    if scene is Scene.CORRIDOR:
         return balancing_form(taus) is not BalancingForm.NONE
+    if scene in (Scene.TURN_LEFT, Scene.TURN_RIGHT):
+        return True
     side = scene.side
     if side is not None:  # the single walls; turns were handled above
         return single_wall_region(taus, side) is not None

@@ -63,6 +63,8 @@ from taunav.control.centre import (
 )
 from taunav.control.laws import (
     TAU_LIMIT_S,
+    BalancingForm,
+    balancing_form,
     saturate_speed,
     saturate_yaw_rate,
     single_wall,
@@ -204,7 +206,8 @@ def choose_yaw_rate(
     """The motion primitive of ``scene`` applied to ``taus`` (CHOOSEACTION of Algorithm 1).
 
     CORRIDOR: Tau Balancing (eq. 6.4 or its two-region forms, ch. 8.1); TURN_*: the turn form
-    with the turn gains (ch. 8.2); SINGLE_WALL_*: Single Wall (eq. 7.3 / 7.6) on the far region
+    with the turn gains (ch. 8.2), or without a complete pair the saturated yaw rate towards
+    the turn's side; SINGLE_WALL_*: Single Wall (eq. 7.3 / 7.6) on the far region
     when valid (ch. 8.3); OBSTACLE and LOST: 0 (the obstacle manoeuvre is chosen elsewhere).
     A scene whose regions are missing also gives 0: no law ever sees a NaN.
 
@@ -223,7 +226,13 @@ def choose_yaw_rate(
     if scene is Scene.CORRIDOR:
         u = tau_balancing(taus, kf=laws.kf, km=laws.km)
     elif scene in (Scene.TURN_LEFT, Scene.TURN_RIGHT):
-        u = turn_balancing(taus, kf_turn=laws.kf_turn, km_turn=laws.km_turn)
+        if balancing_form(taus) is BalancingForm.NONE:
+            # The open side's regions are empty: k'f (tau_open - tau_wall) with an unbounded
+            # tau_open saturates.
+            sign = 1.0 if scene is Scene.TURN_LEFT else -1.0
+            u = sign * laws.yaw_rate_max_radps
+        else:
+            u = turn_balancing(taus, kf_turn=laws.kf_turn, km_turn=laws.km_turn)
     elif scene in (Scene.SINGLE_WALL_LEFT, Scene.SINGLE_WALL_RIGHT) and scene.side is not None:
         c_s = laws.c_single_wall_s if c_single_wall_s is None else c_single_wall_s
         u = single_wall(taus, side=scene.side, k=laws.k_single_wall, c_s=c_s)
