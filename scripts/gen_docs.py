@@ -163,6 +163,23 @@ _COMMAND_NOTES: dict[str, tuple[str, tuple[str, ...]]] = {
             "taunav maps run.bag frames/ --fps 30 --out out/maps",
         ),
     ),
+    "scenes": (
+        (
+            "Runs one closed-loop episode per `WORLD` (default: every navigation world) under "
+            "each `--profile` (`sensor.profile`; default ideal and indoor), one after the other, "
+            "labels every perceive step from the world's geometry (corridor, turn ahead, single "
+            "wall, object ahead, dead end, open) and compares the classifier's raw decision and "
+            "the controller's mode with it. Writes `scenes.json` (per profile: confusion matrices "
+            "per world and pooled, macro recall, the delay of each turn and obstacle event, every "
+            "perceive step, the scene-threshold sweeps) and `confusion_<profile>.png`, "
+            "`sweep_<profile>.png`; one JSON line per profile on stdout. Details in "
+            "[scenes.md](scenes.md)."
+        ),
+        (
+            "taunav scenes l-turn central-obstacle --out out/scenes --profile ideal",
+            "taunav scenes --out out/scenes --set camera.width_px=376 --set camera.height_px=240",
+        ),
+    ),
     "reproduce": (
         (
             "Writes one PNG per figure and `REPORT.md` (each claim of the thesis, as printed and "

@@ -29,6 +29,7 @@ COMMANDS: tuple[tuple[str, str], ...] = (
     ("flow", "perception on a video or image folder: taus.csv and annotated.mp4"),
     ("replay", "perception and controller on a recorded bag: replay.mcap, taus.csv, timeline.png"),
     ("maps", "flow and tau maps of a world, bag, video or images: per region, heat map, keypoints"),
+    ("scenes", "the scene classifier vs the world's geometry: confusion, delays, thresholds"),
     ("reproduce", "the thesis's figures and claims, with a report"),
     ("sweep", "closed-loop sweeps over worlds, seeds and config keys (local or Ray); 'sweep plot'"),
 )
