@@ -132,17 +132,46 @@ def test_eight_and_strip_presets():
     assert roi_taus_from_flow(field).counts[0] == 0
 
 
-def test_eight_region_results_by_name_and_missing_centre():
+def test_eight_region_results_by_name_and_pooled_centre():
     rng = np.random.default_rng(0)
     x, y = rng.uniform(0, 751, 3000), rng.uniform(0, 299, 3000)
     field = expansion_field(x, y, tau_s=0.8, width_px=752, height_px=480)
     regions = region_taus_from_flow(field, layout=RoiLayout.preset("eight"))
     assert regions["centre_left"] == pytest.approx(0.8)
     roi = regions.to_roi_taus()
-    assert math.isnan(roi.centre)
+    # The centre is played by centre_left + centre_right, so it is no longer missing.
+    assert roi.centre == pytest.approx(0.8)
+    assert roi.counts[2] == regions.count("centre_left") + regions.count("centre_right")
     assert roi.far_left == pytest.approx(0.8)
     with pytest.raises(InputError, match="no region named"):
         regions["nowhere"]
+
+
+EIGHT = RoiLayout.preset("eight").names
+
+
+def test_eight_as_five_pins_the_count_weighted_pooling() -> None:
+    # far_left = (2 s x 10 + 4 s x 30) / 40 = 3.5 s, count 40; left = left; centre: centre_left
+    # is missing (NaN), so only centre_right counts: 6 s, 20; right = right; far_right: both
+    # parts missing -> missing, count 0 (mid_right's 4 samples were too few, as its NaN says).
+    taus = np.array([2.0, 4.0, 3.0, math.nan, 6.0, 5.0, math.nan, math.nan])
+    regions = RegionTaus(EIGHT, taus, (10, 30, 12, 3, 20, 15, 4, 0), (10, 30, 12, 3, 20, 15, 4, 0),
+                         stamp_s=1.5)  # fmt: skip
+    roi = regions.to_roi_taus()
+    assert roi.far_left == pytest.approx(3.5)
+    assert (roi.left, roi.centre, roi.right) == (3.0, 6.0, 5.0)
+    assert math.isnan(roi.far_right)
+    assert roi.counts == (40, 12, 20, 15, 0)
+    assert roi.stamp_s == 1.5
+
+
+def test_eight_as_five_only_for_the_eight_columns_in_order() -> None:
+    # The same names in another order are a custom layout: regions by name, no centre.
+    names = tuple(reversed(EIGHT))
+    taus = np.arange(1.0, 9.0)
+    roi = RegionTaus(names, taus, (20,) * 8, (20,) * 8).to_roi_taus()
+    assert math.isnan(roi.centre)
+    assert (roi.far_left, roi.left, roi.right, roi.far_right) == (8.0, 6.0, 3.0, 1.0)
 
 
 def test_user_layout_from_a_mapping():

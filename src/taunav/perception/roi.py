@@ -30,6 +30,7 @@ from taunav.errors import ConfigError, InputError, did_you_mean
 from taunav.types import REGION_NAMES, FloatArray, RoiTaus
 
 __all__ = [
+    "EIGHT_AS_FIVE",
     "LayoutPreset",
     "Region",
     "RegionTaus",
@@ -135,6 +136,18 @@ _EIGHT_NAMES: Final = (
     "mid_right",
     "far_right",
 )
+#: Which columns of the eight-region layout play each of the five regions the controller acts
+#: on (:meth:`RegionTaus.to_roi_taus`). The outer pair spans the reference's outer regions
+#: exactly; left / right ([W/4, 3W/8) and [5W/8, 3W/4)) lie inside the reference's inner
+#: regions; the centre pair ([3W/8, 5W/8)) is three times as wide as the reference centre and
+#: straddles the focus of expansion, so a wall or an object ahead fills it as the centre does.
+EIGHT_AS_FIVE: Final[Mapping[str, tuple[str, ...]]] = {
+    "far_left": ("far_left", "mid_left"),
+    "left": ("left",),
+    "centre": ("centre_left", "centre_right"),
+    "right": ("right",),
+    "far_right": ("mid_right", "far_right"),
+}
 
 
 @dataclass(frozen=True)
@@ -363,7 +376,33 @@ class RegionTaus:
         return 0 if index is None else self.counts[index]
 
     def to_roi_taus(self) -> RoiTaus:
-        """The five canonical regions (REGION_NAMES); a region the layout lacks is missing."""
+        """The five canonical regions (REGION_NAMES) the controller acts on.
+
+        A layout with exactly the eight columns of ``LayoutPreset.EIGHT`` (these names, this
+        order) plays the five regions by :data:`EIGHT_AS_FIVE`: the outer pair is
+        far_* + mid_* (the same columns, [0, W/4) and [3W/4, W), as the reference layout's
+        outer regions), the inner pair left / right, the centre centre_left + centre_right.
+        Each canonical tau is then the count-weighted mean of its parts' valid taus (their
+        trimmed means weighted by the samples each kept, a missing part left out; missing if
+        no part is valid), and its count the sum of the valid parts' counts. Any other layout:
+        the regions of those names, a region the layout lacks missing.
+        """
+        if self.names == _EIGHT_NAMES:
+            taus, counts = [], []
+            for name in REGION_NAMES:
+                tau_s, count = self._pooled(EIGHT_AS_FIVE[name])
+                taus.append(tau_s)
+                counts.append(count)
+            fl, lt, ce, rt, fr = counts
+            return RoiTaus.from_array(taus, counts=(fl, lt, ce, rt, fr), stamp_s=self.stamp_s)
         values = [self[n] if n in self._index else math.nan for n in REGION_NAMES]
         fl, lt, ce, rt, fr = (self.count(n) for n in REGION_NAMES)
         return RoiTaus.from_array(values, counts=(fl, lt, ce, rt, fr), stamp_s=self.stamp_s)
+
+    def _pooled(self, parts: tuple[str, ...]) -> tuple[float, int]:
+        """Count-weighted mean of the valid taus of ``parts`` and the sum of their counts."""
+        valid = [(self[p], self.count(p)) for p in parts if not math.isnan(self[p])]
+        total = sum(count for _, count in valid)
+        if not valid or total <= 0:
+            return math.nan, 0
+        return sum(tau_s * count for tau_s, count in valid) / total, total
