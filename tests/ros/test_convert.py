@@ -12,6 +12,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from taunav import Command, FlowField, InputError, RoiTaus
+from taunav.perception import FrameSamples
+from taunav.ros.convert import samples_from_wire
 from taunav.ros.core import (
     CompressedImageData,
     ImageData,
@@ -256,3 +258,56 @@ def test_message_fields_are_coerced_or_rejected_clearly() -> None:
         ImageData(0.0, 2.5, 2, "mono8", 2, bytes(4))  # type: ignore[arg-type]
     with pytest.raises(InputError, match=r"ImageData\.data"):
         ImageData(0.0, 2, 2, "mono8", 2, 1.5)  # type: ignore[arg-type]
+
+
+# -- TauValues: the features without a sample (unmeasured) -----------------------------------
+
+REFERENCE_NAMES = ("far_left", "left", "centre", "right", "far_right")
+
+
+def test_samples_round_trip_keeps_the_features_the_camera_saw() -> None:
+    # 3 + 0 + 2 + 1 + 0 = 6 taus, 4 features of zero flow and 2 outside every region: the
+    # wire says unmeasured = 4 + 2 = 6, and the receiver sees n_seen = 6 + 6 = 12 as sent.
+    taus = tuple(np.asarray(v, dtype=np.float64) for v in
+                 ([1.0, 2.0, 3.0], [], [0.5, 4.0], [2.5], []))  # fmt: skip
+    sent = FrameSamples(REFERENCE_NAMES, taus, stamp_s=5.0, dt_s=0.0625, n_dropped=4, n_outside=2)
+    wire = taus_to_wire(RoiTaus.missing(stamp_s=5.0), height=120, width=188, samples=sent)
+    assert (wire.counts, wire.unmeasured) == ((3, 0, 2, 1, 0), 6)
+    back = samples_from_wire(wire)
+    assert back is not None
+    assert back.n_seen == sent.n_seen == 12
+    # One field carries the sum: the receiver counts all of them as undefined taus.
+    assert (back.n_dropped, back.n_outside) == (6, 0)
+    assert back.counts == sent.counts
+    for got, want in zip(back.taus_s, sent.taus_s, strict=True):
+        np.testing.assert_array_equal(got, want)
+
+
+def test_a_still_view_is_seen_on_the_wire_not_blind() -> None:
+    # Every feature still (zero flow: no tau): no sample, but 7 features seen.
+    still = FrameSamples(REFERENCE_NAMES, tuple(np.zeros(0) for _ in REFERENCE_NAMES),
+                         stamp_s=1.0, dt_s=1 / 30, n_dropped=7)  # fmt: skip
+    back = samples_from_wire(taus_to_wire(RoiTaus.missing(stamp_s=1.0), height=120, width=188,
+                                          samples=still))  # fmt: skip
+    assert back is not None
+    assert (sum(back.counts), back.n_seen) == (0, 7)
+    # Without samples the field is 0, and a message with none decodes to none.
+    bare = taus_to_wire(RoiTaus.missing(stamp_s=1.0), height=120, width=188)
+    assert bare.unmeasured == 0
+    assert samples_from_wire(bare) is None
+
+
+@pytest.mark.parametrize("value", [-1, 2**32, 2.5, "many", None, math.nan])
+def test_unmeasured_must_be_a_uint32_count(value: object) -> None:
+    with pytest.raises(InputError, match=r"TauValuesData\.unmeasured"):
+        TauValuesData(0.0, "", 1, 1, tau_fl=-1.0, tau_fr=-1.0, tau_l=-1.0, tau_r=-1.0,
+                      tau_c=-1.0, unmeasured=value)  # type: ignore[arg-type]  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("value", "expected"), [(np.uint32(5), 5), (3.0, 3), (2**32 - 1, 2**32 - 1)]
+)
+def test_unmeasured_is_coerced_to_int(value: object, expected: int) -> None:
+    msg = TauValuesData(0.0, "", 1, 1, tau_fl=-1.0, tau_fr=-1.0, tau_l=-1.0, tau_r=-1.0,
+                        tau_c=-1.0, unmeasured=value)  # type: ignore[arg-type]  # fmt: skip
+    assert (msg.unmeasured, type(msg.unmeasured)) == (expected, int)

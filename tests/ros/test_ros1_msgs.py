@@ -47,6 +47,7 @@ EXPECTED_MD5 = {
         "float32 tau_fr", "float32 tau_l", "float32 tau_r", "float32 tau_c",
         # taunav's additions: the per-feature samples the Controller pools
         "float32 dt", "string[] regions", "uint32[] counts", "float32[] samples",
+        "uint32 unmeasured",  # the features without a sample: seen, not blind
     ]),
 }  # fmt: skip
 
@@ -99,11 +100,13 @@ def test_messages_round_trip_through_their_wire_bytes(cache: Path) -> None:
     for name in ("x", "y", "vx", "vy"):
         np.testing.assert_array_equal(getattr(back, name), getattr(flow, name))
 
-    taus = loaded.tau_values(tau_fl=1.5, tau_fr=-1.0, tau_l=2.0, tau_r=2.5, tau_c=-1.0)
+    taus = loaded.tau_values(tau_fl=1.5, tau_fr=-1.0, tau_l=2.0, tau_r=2.5, tau_c=-1.0,
+                             unmeasured=42)  # fmt: skip
     buffer = io.BytesIO()
     taus.serialize(buffer)
     back_taus = loaded.tau_values().deserialize(buffer.getvalue())
     assert (back_taus.tau_fl, back_taus.tau_fr, back_taus.tau_c) == (1.5, -1.0, -1.0)
+    assert back_taus.unmeasured == 42
 
 
 def test_the_cache_is_reused_and_keyed_by_the_definitions(

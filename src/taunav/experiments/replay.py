@@ -161,6 +161,7 @@ class _McapOut:
             tau_fl=msg.tau_fl, tau_fr=msg.tau_fr, tau_l=msg.tau_l, tau_r=msg.tau_r,
             tau_c=msg.tau_c, dt=msg.dt, regions=list(msg.regions),
             counts=np.asarray(msg.counts, dtype=np.uint32), samples=msg.samples,
+            unmeasured=msg.unmeasured,
         ))  # fmt: skip
 
     def twist(self, stamp_s: float, twist: TwistData) -> None:

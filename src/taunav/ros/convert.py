@@ -52,6 +52,9 @@ Float32Array = npt.NDArray[np.float32]
 
 _NS_PER_S: Final = 1_000_000_000
 
+#: Largest value of a uint32 message field.
+_UINT32_MAX: Final = 2**32 - 1
+
 #: Encodings :func:`array_to_image` writes.
 _WRITE_ENCODINGS: Final = ("mono8", "bgr8", "rgb8", "mono16")
 
@@ -413,6 +416,10 @@ class TauValuesData:
         counts: Per region, how many of ``samples`` are its (same length as ``regions``).
         samples: Shape (sum(counts),) float32, the frame's per-feature taus, seconds, region
             after region: what a Controller pools over its sense phase.
+        unmeasured: The frame's features without a sample (tau undefined, as of zero flow,
+            or outside every region), integer in [0, 2**32 - 1] (uint32): with
+            ``sum(counts)`` the features the camera saw, so a controller tells a still view
+            (features, no taus) from a blind camera (no feature at all).
     """
 
     stamp_s: float
@@ -428,6 +435,7 @@ class TauValuesData:
     regions: tuple[str, ...] = ()
     counts: tuple[int, ...] = ()
     samples: Float32Array = field(default_factory=lambda: np.zeros(0, dtype=np.float32))
+    unmeasured: int = 0
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "stamp_s", _as_float("TauValuesData", "stamp_s", self.stamp_s))
@@ -451,6 +459,14 @@ class TauValuesData:
             tuple(_as_int("TauValuesData", "counts", value) for value in counts),
         )
         object.__setattr__(self, "samples", _as_float32("TauValuesData", "samples", self.samples))
+        unmeasured = _as_int("TauValuesData", "unmeasured", self.unmeasured)
+        if not 0 <= unmeasured <= _UINT32_MAX:
+            msg = (
+                f"TauValuesData.unmeasured: expected a count of features in [0, {_UINT32_MAX}] "
+                f"(uint32), got {self.unmeasured!r}"
+            )
+            raise InputError(msg)
+        object.__setattr__(self, "unmeasured", unmeasured)
 
 
 def taus_to_wire(
@@ -468,8 +484,12 @@ def taus_to_wire(
         height: Image rows.
         width: Image columns.
         frame_id: Header frame.
-        samples: The frame's per-feature taus by region (taunav's additional fields); None =
-            none (``dt`` 0, empty ``regions``, ``counts`` and ``samples``).
+        samples: The frame's per-feature taus by region (taunav's additional fields; its
+            ``n_dropped + n_outside`` features without a tau are ``unmeasured``); None = none
+            (``dt`` 0, empty ``regions``, ``counts`` and ``samples``, ``unmeasured`` 0).
+
+    Raises:
+        InputError: If the samples' features without a tau exceed uint32.
     """
     wire = taus.to_wire()
     extra: dict[str, Any] = {}
@@ -485,6 +505,7 @@ def taus_to_wire(
             "regions": samples.names,
             "counts": samples.counts,
             "samples": values,
+            "unmeasured": samples.n_dropped + samples.n_outside,
         }
     return TauValuesData(
         stamp_s=taus.stamp_s,
@@ -502,6 +523,10 @@ def taus_to_wire(
 
 def samples_from_wire(msg: TauValuesData) -> FrameSamples | None:
     """The per-feature samples a TauValues message carries, or None when it carries none.
+
+    The message's ``unmeasured`` features become the samples' ``n_dropped`` (``n_outside`` 0):
+    the wire carries their sum only, which is all a consumer needs (``n_seen``, the features
+    the camera saw, is the sender's), and one field keeps the message small.
 
     Raises:
         InputError: If ``counts`` and ``regions`` differ in length, the counts do not add up to
@@ -527,7 +552,9 @@ def samples_from_wire(msg: TauValuesData) -> FrameSamples | None:
         raise InputError(text)
     edges = np.cumsum((0, *msg.counts))
     per_region = tuple(values[a:b] for a, b in itertools.pairwise(edges))
-    return FrameSamples(msg.regions, per_region, stamp_s=msg.stamp_s, dt_s=msg.dt)
+    return FrameSamples(
+        msg.regions, per_region, stamp_s=msg.stamp_s, dt_s=msg.dt, n_dropped=msg.unmeasured
+    )
 
 
 def taus_from_wire(msg: TauValuesData) -> RoiTaus:

@@ -11,8 +11,12 @@ float32 tau_c
 # taunav's additions (the fields above are the thesis's, unchanged): the frame's per-feature
 # taus, region by region, which a Controller pools over its sense phase (the one pooling rule
 # of every taunav consumer: docs/ros.md). regions and counts have one length; dt is the
-# OpticalFlow's: the samples measured the interval (stamp - dt, stamp].
+# OpticalFlow's: the samples measured the interval (stamp - dt, stamp]. unmeasured counts the
+# frame's features without a sample (tau undefined: zero flow, e.g. a feature still within the
+# image noise; or a tau outside every region): with sum(counts) they are the features the
+# camera saw, so a robot standing still in front of texture is seen, not blind (0 = blind).
 float32 dt
 string[] regions
 uint32[] counts
 float32[] samples
+uint32 unmeasured

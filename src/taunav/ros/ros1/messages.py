@@ -107,7 +107,7 @@ def taus_from_ros(msg: Any) -> TauValuesData:
         stamp_s=_stamp_s(msg.header), frame_id=msg.header.frame_id, height=msg.height,
         width=msg.width, tau_fl=msg.tau_fl, tau_fr=msg.tau_fr, tau_l=msg.tau_l,
         tau_r=msg.tau_r, tau_c=msg.tau_c, dt=msg.dt, regions=tuple(msg.regions),
-        counts=tuple(msg.counts), samples=msg.samples,
+        counts=tuple(msg.counts), samples=msg.samples, unmeasured=msg.unmeasured,
     )  # fmt: skip
 
 
@@ -120,6 +120,7 @@ def taus_to_ros(api: Api, data: TauValuesData) -> Any:
     msg.tau_r, msg.tau_c = data.tau_r, data.tau_c
     msg.dt, msg.regions, msg.counts = data.dt, list(data.regions), list(data.counts)
     msg.samples = np.asarray(data.samples, np.float32)  # numpy_msg: one tobytes()
+    msg.unmeasured = data.unmeasured
     return msg
 
 

@@ -153,6 +153,7 @@ def taus_to_msg(ros: Ros2, data: TauValuesData) -> Any:
     msg.regions = list(data.regions)
     msg.counts = array.array("I", data.counts)
     msg.samples = _float32s(data.samples)
+    msg.unmeasured = data.unmeasured
     return msg
 
 
@@ -168,6 +169,7 @@ def taus_from_msg(msg: Any) -> TauValuesData:
         regions=tuple(msg.regions),
         counts=tuple(msg.counts),
         samples=np.frombuffer(msg.samples, dtype=np.float32),
+        unmeasured=msg.unmeasured,
     )
 
 
