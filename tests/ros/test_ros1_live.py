@@ -47,10 +47,10 @@ from taunav.ros.ros1.msgs import load_messages  # noqa: E402
 from taunav.sim import CameraConfig, make  # noqa: E402
 from taunav.sim.env import make_from_config  # noqa: E402
 from tests.ros.same_commands import (  # noqa: E402
+    RECORDINGS,
     after_first_flow,
     bag_frames,
     pipeline_commands,
-    record_bag,
     replay_commands,
 )
 
@@ -767,18 +767,19 @@ def _drop_leading_stops(commands: list[tuple[float, float]]) -> list[tuple[float
     return commands
 
 
+@pytest.mark.parametrize("recording", list(RECORDINGS))
 @pytest.mark.parametrize("kind", ["combined", "chain"])
 def test_same_recorded_frames_give_run_and_replay_s_commands(
-    graph: Ros1Graph, msgs: Any, tmp_path: Path, kind: str
+    graph: Ros1Graph, msgs: Any, tmp_path: Path, kind: str, recording: str
 ) -> None:
     # One recorded bag: taunav run's pipeline and taunav replay answer it offline; the combined
     # node and the chain of three node processes answer it through a rosmaster. Every command
-    # is the same.
-    bag = record_bag(tmp_path)
+    # is the same, standing still too (a still view is seen, not blind: TauValues.unmeasured).
+    bag = RECORDINGS[recording](tmp_path)
     recorded = bag_frames(bag)
     expected = after_first_flow(pipeline_commands(recorded))
     assert after_first_flow(replay_commands(bag, tmp_path / "replay")) == expected
-    ns = f"/same_{kind}"
+    ns = f"/same_{kind}_{recording.replace(' ', '_')}"  # nodes live on from test to test
     quiet = "_ros/tick_hz:=1.0"  # the safety timer only repeats stops before the first flow
     if kind == "combined":
         graph.node("combined", f"__ns:={ns}", quiet, "_ros/publish_taus:=true")

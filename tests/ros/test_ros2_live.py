@@ -59,10 +59,10 @@ from taunav.sim.env import make_from_config
 from taunav.types import RoiTaus
 from tests.ros.ros2_support import HEIGHT, LOW_RES, WIDTH, Probe, Spinner, image_msgs, wait_until
 from tests.ros.same_commands import (
+    RECORDINGS,
     after_first_flow,
     bag_frames,
     pipeline_commands,
-    record_bag,
     replay_commands,
 )
 from tests.ros.wire_support import tau_values
@@ -528,13 +528,15 @@ def _drop_leading_stops(commands: list[tuple[float, float]]) -> list[tuple[float
     return commands
 
 
+@pytest.mark.parametrize("recording", list(RECORDINGS))
 @pytest.mark.parametrize("graph_kind", ["combined", "three-node chain"])
 def test_same_recorded_frames_give_run_and_replay_s_commands(
-    graph: Graph, tmp_path: Path, graph_kind: str
+    graph: Graph, tmp_path: Path, graph_kind: str, recording: str
 ) -> None:
     # One recorded bag: taunav run's pipeline and taunav replay answer it offline; the combined
-    # node and the chain of three nodes answer it over Fast DDS. Every command is the same.
-    bag = record_bag(tmp_path)
+    # node and the chain of three nodes answer it over Fast DDS. Every command is the same,
+    # standing still too (a still view is seen, not blind: TauValues.unmeasured).
+    bag = RECORDINGS[recording](tmp_path)
     frames = bag_frames(bag)
     expected = after_first_flow(pipeline_commands(frames))
     assert after_first_flow(replay_commands(bag, tmp_path / "replay")) == expected
