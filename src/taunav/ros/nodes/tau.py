@@ -35,7 +35,9 @@ class TauCore(_CameraInput):
     """The Tau Computation node (thesis 5.2): OpticalFlow in, TauValues (per frame) out.
 
     The pipeline's :class:`~taunav.pipeline.TauStage`: each TauValues holds the thesis's
-    per-frame region taus and the frame's per-feature samples, which the Controller pools.
+    per-frame region taus and the frame's per-feature samples, which the Controller pools, and
+    how many of the frame's features have no sample (``unmeasured``: still, or outside every
+    region), so the Controller tells a still view from a blind camera.
 
     Args:
         layout: Regions; None = the reference rectangles (parameter ``layout``, a preset).
