@@ -54,7 +54,7 @@ def test_frame_mean_gray_samples_every_eighth_pixel() -> None:
     assert frame_mean_gray(image) == 200.0
 
 
-def test_noise_corners_of_a_uniform_wall_give_no_flow() -> None:
+def test_noise_corners_of_a_uniform_wall_give_no_features() -> None:
     # A uniform gray wall seen through sigma-5 noise: without the floors ORB finds corners in
     # the noise and LK follows them with a random flow; with them, no feature survives.
     rng = np.random.default_rng(2)
@@ -83,13 +83,15 @@ def test_still_texture_in_noise_is_dropped_and_moving_texture_kept() -> None:
     tracker.update(noisy(scene, 5.0, rng), 0.0)
     still = tracker.update(noisy(scene, 5.0, rng), 1 / 60)
     assert still is not None
-    assert still.size <= 5
-    assert tracker.stats.dropped_still > 100
+    # Seen, but with zero flow: no taus from the noise, and not a blind camera either.
+    assert still.size > 100
+    assert np.count_nonzero(np.hypot(still.vx_pxps, still.vy_pxps)) <= 5
+    assert tracker.stats.still > 100
     assert tracker.stats.noise_std_gray == pytest.approx(5.0, rel=0.3)
     unfiltered = FeatureTracker(config=OFF)
     unfiltered.update(noisy(scene, 5.0, rng), 0.0)
     assert (field := unfiltered.update(noisy(scene, 5.0, rng), 1 / 60)) is not None
-    assert field.size > 100  # what the filter removed
+    assert np.count_nonzero(np.hypot(field.vx_pxps, field.vy_pxps)) > 100  # what it removed
 
     tracker = FeatureTracker()
     tracker.update(noisy(scene, 5.0, rng), 0.0)

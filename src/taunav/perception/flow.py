@@ -89,8 +89,8 @@ class TrackerStats:
         dropped_status: Tracks LK lost (status 0 or a non-finite result).
         dropped_fb: Tracks dropped by the forward-backward check.
         dropped_outside: Tracks that left the image.
-        dropped_still: Tracks whose displacement was within the noise of LK
-            (``flow_significance``).
+        still: Features whose displacement was within the noise of LK
+            (``flow_significance``): reported with zero flow (no tau).
         last_features: Features in the last FlowField.
         noise_std_gray: The pixel noise sigma in use for the last frame (configured or
             measured), gray levels.
@@ -106,7 +106,7 @@ class TrackerStats:
     dropped_status: int = 0
     dropped_fb: int = 0
     dropped_outside: int = 0
-    dropped_still: int = 0
+    still: int = 0
     last_features: int = 0
     noise_std_gray: float = 0.0
     exposure_gain: float = 1.0
@@ -309,12 +309,17 @@ class FeatureTracker:
     def _advance(self, prev: GrayImage, gray: GrayImage, stamp_s: float, dt_s: float) -> FlowField:
         p0 = self._prev_pts
         tracked, mean = self._compensated(gray)
-        p1, ok = self._track(prev, tracked, p0)
+        p1, ok, still = self._track(prev, tracked, p0)
         self._measure(gray)
         self._prev_mean_gray = mean
         height, width = gray.shape
         p1_ok = p1[ok].astype(np.float64)
         velocity = (p1_ok - p0[ok].astype(np.float64)) / dt_s
+        # A still feature is reported with zero flow: it gives no tau (zero flow has none),
+        # but it is seen, so a robot standing in front of texture is not blind. Its track
+        # goes on from where LK found it: holding it at p0 would add up the true motion of
+        # a slow feature over frames and report it as the motion of one.
+        velocity[still[ok]] = 0.0
         field = FlowField(
             width_px=int(width),
             height_px=int(height),
@@ -385,9 +390,11 @@ class FeatureTracker:
 
     def _track(
         self, prev: GrayImage, cur: GrayImage, p0: Points
-    ) -> tuple[Points, npt.NDArray[np.bool_]]:
+    ) -> tuple[Points, npt.NDArray[np.bool_], npt.NDArray[np.bool_]]:
+        """Tracked points, which are good, and which of the good are still (their flow noise)."""
         if p0.shape[0] == 0 or min(cur.shape) < 2:
-            return np.empty((0, 2), dtype=np.float32), np.zeros(0, dtype=bool)
+            empty = np.zeros(0, dtype=bool)
+            return np.empty((0, 2), dtype=np.float32), empty, empty
         significance = self._config.flow_significance if self._floors else 0.0
         p1, ok, eig = self._lk(prev, cur, p0, min_eig=significance > 0.0)
         self._stats["dropped_status"] += int(np.count_nonzero(~ok))
@@ -409,11 +416,11 @@ class FeatureTracker:
         )
         self._stats["dropped_outside"] += int(np.count_nonzero(ok & ~inside))
         ok &= inside
+        still = np.zeros(ok.shape, dtype=bool)
         if eig is not None and self._noise_std > 0.0 and ok.any():
             still = ok & ~self._significant(p0, p1 - p0, eig, significance, ok=ok, shape=cur.shape)
-            self._stats["dropped_still"] += int(np.count_nonzero(still))
-            ok &= ~still
-        return p1, ok
+            self._stats["still"] += int(np.count_nonzero(still))
+        return p1, ok, still
 
     def _significant(  # the track arrays of one frame
         self,
