@@ -306,12 +306,16 @@ def parse_variant(text: str) -> tuple[str, dict[str, Any]]:
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--data", type=Path, required=True, help="folder of the real sequences")
+    parser.add_argument("--data", type=Path, default=None, help="folder of the real sequences")
     parser.add_argument("--variant", action="append", default=[], metavar="NAME:KEY=VALUE,...")
     parser.add_argument("--window-s", type=float, default=0.4)
     parser.add_argument("--straight-deg", type=float, default=1.0)
     args = parser.parse_args()
     machine.one_core()
+    if args.data is None:
+        # make bench runs every script without arguments: say why nothing was measured.
+        print(json.dumps({"skipped": "no --data DIR with kitti-seq2/ or realsense-office/"}))
+        return 0
     sequences = []
     if (args.data / "kitti-seq2").is_dir():
         sequences.append(kitti(args.data / "kitti-seq2", straight_deg=args.straight_deg))
