@@ -27,7 +27,9 @@ from taunav.ros.nodes.common import (
     _decode,
     _default_log,
     _Intrinsics,
+    _Problem,
     _Problems,
+    _resumed_after_gap,
     _Stamp,
     _stamp_problem,
     _StampGuard,
@@ -195,7 +197,7 @@ class CombinedCore(_CameraInput):
         try:
             frame = _decode(msg)
         except (TaunavError, cv2.error) as exc:
-            self._problems.report("image", f"combined: image dropped: {exc}")
+            self._problems.report(_Problem.IMAGE, f"combined: image dropped: {exc}")
             return self._hold()
         verdict = self._guard.check(msg.stamp_s, clock_reset_s=self._run.safety.clock_reset_s)
         if verdict in (_Stamp.INVALID, _Stamp.STALE):
@@ -203,12 +205,17 @@ class CombinedCore(_CameraInput):
                            self._guard.last_s)  # fmt: skip
             return self._hold()
         if verdict is _Stamp.RESTART:
-            self._log(f"combined: the clock jumped back to {msg.stamp_s:.3f} s: starting over")
+            text = f"combined: the clock jumped back to {msg.stamp_s:.3f} s: starting over"
+            self._problems.report(_Problem.RESTART, text)
             self._pipeline.reset()
+        elif _resumed_after_gap(self._problems, "combined", self._guard, msg.stamp_s,
+                                self._run.safety.lost_timeout_s):  # fmt: skip
+            self._pipeline.reset_tracks()
         if self._size is not None and frame.shape != self._size:
-            self._log(
+            self._problems.report(
+                _Problem.SIZE,
                 f"combined: image size changed from {self._size[1]}x{self._size[0]} to "
-                f"{frame.shape[1]}x{frame.shape[0]}: tracks reset"
+                f"{frame.shape[1]}x{frame.shape[0]}: tracks reset",
             )
             self._pipeline.reset_tracks()
         self._size = frame.shape
@@ -218,7 +225,7 @@ class CombinedCore(_CameraInput):
         try:
             _, out = self._pipeline.sense(frame, msg.stamp_s)
         except (TaunavError, cv2.error) as exc:
-            self._problems.report("image", f"combined: image dropped: {exc}")
+            self._problems.report(_Problem.IMAGE, f"combined: image dropped: {exc}")
             self._pipeline.reset_tracks()
             return self._hold()
         if out is not None and self._watchdog.valid():

@@ -8,9 +8,10 @@ from __future__ import annotations
 
 import logging
 import math
-from dataclasses import replace
-from enum import Enum
-from typing import TYPE_CHECKING, Any, Protocol, TypeAlias
+import time
+from dataclasses import dataclass, replace
+from enum import Enum, StrEnum
+from typing import TYPE_CHECKING, Any, Final, Protocol, TypeAlias
 
 from taunav.config import RunConfig
 from taunav.errors import ConfigError, InputError
@@ -43,25 +44,89 @@ def _default_log(text: str) -> None:
     logging.getLogger("taunav.ros").warning("%s", text)
 
 
+class _Problem(StrEnum):
+    """The kinds of input problem a core reports (each throttled on its own)."""
+
+    IMAGE = "image"  # an image that cannot be decoded or tracked
+    STAMP = "stamp"  # a stamp that is not finite, repeated or earlier than the previous one
+    RESTART = "restart"  # a stamp far earlier than the previous one: the clock restarted
+    SIZE = "size"  # an image of another size than the previous one
+    GAP = "gap"  # the stream resumed after a silence longer than safety.lost_timeout_s
+    FLOW = "flow"  # an OpticalFlow message that cannot be read
+    SAMPLES = "samples"  # TauValues without usable per-feature samples
+    CAMERA_INFO = "camera_info"  # an unusable CameraInfo
+    CLOCK = "clock"  # a timer tick at a time that is not finite
+
+
+#: At most one new line per kind of problem in this many seconds (of the wall clock: the
+#: message stamps of a faulty stream are what cannot be trusted).
+_THROTTLE_S: Final = 5.0
+
+
+@dataclass
+class _Burst:
+    """The state of one kind of problem in :class:`_Problems`."""
+
+    active: bool = False  # a burst is under way (no good message since it began)
+    logged: bool = False  # its first message was logged
+    pending: int = 0  # messages counted but not yet reported
+    last_s: float | None = None  # when a line of this kind was last logged
+
+
 class _Problems:
-    """Logs the first message of a burst of one kind of problem, and a count when it ends."""
+    """Logs problems of each kind at most once per burst and once per ``period_s``.
 
-    def __init__(self, log: LogFn) -> None:
+    The first message of a burst is logged and the rest counted until the stream recovers,
+    when the count is logged. A stream alternating good and bad messages (a flaky camera at
+    30 Hz) makes a burst of one message each time: a burst that begins within ``period_s`` of
+    the last line of its kind is counted instead, and the count is logged once ``period_s``
+    has passed (with the next line of that kind, or at a recovery), so no problem floods the
+    log and none goes unreported.
+    """
+
+    def __init__(
+        self,
+        log: LogFn,
+        *,
+        period_s: float = _THROTTLE_S,
+        clock: Callable[[], float] = time.monotonic,
+    ) -> None:
         self._log = log
-        self._active: dict[str, int] = {}
+        self._period_s = period_s
+        self._clock = clock
+        self._bursts: dict[_Problem, _Burst] = {}
 
-    def report(self, kind: str, text: str) -> None:
-        if kind in self._active:
-            self._active[kind] += 1
+    def _due(self, burst: _Burst, now_s: float) -> bool:
+        return burst.last_s is None or now_s - burst.last_s >= self._period_s
+
+    def report(self, kind: _Problem, text: str) -> None:
+        burst = self._bursts.setdefault(kind, _Burst())
+        if burst.active:
+            burst.pending += 1
             return
-        self._active[kind] = 0
-        self._log(f"{text} (further {kind} problems are counted until the stream recovers)")
+        burst.active = True
+        now_s = self._clock()
+        if not self._due(burst, now_s):
+            burst.logged = False
+            burst.pending += 1
+            return
+        earlier = f"; {burst.pending} more since the last report" if burst.pending else ""
+        self._log(
+            f"{text} (further {kind} problems are counted until the stream recovers{earlier})"
+        )
+        burst.logged, burst.pending, burst.last_s = True, 0, now_s
 
     def recovered(self) -> None:
-        for kind, more in self._active.items():
-            if more:
-                self._log(f"{kind}: {more} more message(s) were ignored before recovery")
-        self._active.clear()
+        now_s: float | None = None
+        for kind, burst in self._bursts.items():
+            burst.active = False
+            if not burst.pending:
+                continue
+            now_s = self._clock() if now_s is None else now_s
+            if burst.logged or self._due(burst, now_s):
+                self._log(f"{kind}: {burst.pending} more message(s) were ignored before recovery")
+                burst.pending, burst.last_s = 0, now_s
+            burst.logged = False
 
 
 class _Stamp(Enum):
@@ -98,13 +163,32 @@ class _StampGuard:
 def _stamp_problem(problems: _Problems, what: str, verdict: _Stamp, stamp_s: float,
                    last_s: float | None) -> None:  # fmt: skip
     if verdict is _Stamp.INVALID:
-        problems.report("stamp", f"{what}: stamp {stamp_s} s is not a finite time: ignored")
+        problems.report(_Problem.STAMP, f"{what}: stamp {stamp_s} s is not a finite time: ignored")
     else:
         problems.report(
-            "stamp",
+            _Problem.STAMP,
             f"{what}: stamp {stamp_s:.6f} s is not after the previous {last_s:.6f} s "
             "(out of order or repeated): ignored",
         )
+
+
+def _resumed_after_gap(problems: _Problems, what: str, guard: _StampGuard, stamp_s: float,
+                       lost_timeout_s: float) -> bool:  # fmt: skip
+    """Whether an image comes more than ``lost_timeout_s`` after the previous one (logged).
+
+    The view moved on while nobody looked (a camera driver that died and came back): flow
+    tracked across the silence would divide its displacement by the whole gap, so the core
+    starts new tracks instead.
+    """
+    last_s = guard.last_s
+    if last_s is None or stamp_s - last_s <= lost_timeout_s:
+        return False
+    problems.report(
+        _Problem.GAP,
+        f"{what}: image {stamp_s - last_s:.2f} s after the previous one "
+        f"(> safety.lost_timeout_s = {lost_timeout_s:g} s): tracks restart",
+    )
+    return True
 
 
 def _decode(msg: ImageData | CompressedImageData) -> npt.NDArray[np.uint8]:
@@ -203,7 +287,7 @@ class _CameraInput:
             self.set_intrinsics(intrinsics_from_camera_info(height, width, k, d))
         except InputError as exc:
             text = f"{self._intrinsics.owner}: CameraInfo ignored: {exc}"
-            self._problems.report("camera_info", text)
+            self._problems.report(_Problem.CAMERA_INFO, text)
             return False
         return True
 
@@ -285,7 +369,9 @@ def _tick(core: _Ticked, now_s: float) -> TwistData | None:
     except (TypeError, ValueError):
         now = math.nan
     if not math.isfinite(now):
-        core._problems.report("clock", f"{core.node_name}: tick at {now_s!r} is not a finite time")
+        core._problems.report(
+            _Problem.CLOCK, f"{core.node_name}: tick at {now_s!r} is not a finite time"
+        )
         return TwistData.stop() if not core._watchdog.perceiving else None
     if core._watchdog.tick(now, timeout_s=core.run_config.safety.lost_timeout_s):
         core._twist = TwistData.stop()

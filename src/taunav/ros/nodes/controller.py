@@ -15,6 +15,7 @@ from taunav.ros.convert import TwistData, command_to_twist, samples_from_wire
 from taunav.ros.nodes.common import (
     _check_type,
     _default_log,
+    _Problem,
     _Problems,
     _run_with,
     _Stamp,
@@ -157,7 +158,8 @@ class ControllerCore:
                            self._guard.last_s)  # fmt: skip
             return self._twist
         if verdict is _Stamp.RESTART:
-            self._log(f"controller: the clock jumped back to {msg.stamp_s:.3f} s: cycle restarts")
+            text = f"controller: the clock jumped back to {msg.stamp_s:.3f} s: cycle restarts"
+            self._problems.report(_Problem.RESTART, text)
             self._stage.reset()
         self._guard.accept(msg.stamp_s)
         samples = self._samples(msg)
@@ -174,18 +176,18 @@ class ControllerCore:
         try:
             samples = samples_from_wire(msg)
         except InputError as exc:
-            self._problems.report("samples", f"controller: TauValues samples dropped: {exc}")
+            self._problems.report(_Problem.SAMPLES, f"controller: TauValues samples dropped: {exc}")
             return None
         names = self._stage.layout.names
         if samples is None:
             self._problems.report(
-                "samples",
+                _Problem.SAMPLES,
                 "controller: TauValues without per-feature samples (regions, counts, samples): "
                 "nothing to pool; is the publisher taunav's tau_computation?",
             )
         elif samples.names != names:
             self._problems.report(
-                "samples",
+                _Problem.SAMPLES,
                 f"controller: TauValues of regions {list(samples.names)}, the layout parameter "
                 f"gives {list(names)}: set the same layout on both nodes",
             )

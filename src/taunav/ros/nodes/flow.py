@@ -14,7 +14,9 @@ from taunav.ros.nodes.common import (
     _check_type,
     _decode,
     _default_log,
+    _Problem,
     _Problems,
+    _resumed_after_gap,
     _run_with,
     _Stamp,
     _stamp_problem,
@@ -94,7 +96,7 @@ class OpticalFlowCore:
         try:
             frame = _decode(msg)
         except (TaunavError, cv2.error) as exc:
-            self._problems.report("image", f"optical_flow: image dropped: {exc}")
+            self._problems.report(_Problem.IMAGE, f"optical_flow: image dropped: {exc}")
             return None
         verdict = self._guard.check(msg.stamp_s, clock_reset_s=self._run.safety.clock_reset_s)
         if verdict in (_Stamp.INVALID, _Stamp.STALE):
@@ -102,12 +104,17 @@ class OpticalFlowCore:
                            self._guard.last_s)  # fmt: skip
             return None
         if verdict is _Stamp.RESTART:
-            self._log(f"optical_flow: the clock jumped back to {msg.stamp_s:.3f} s: tracks reset")
+            text = f"optical_flow: the clock jumped back to {msg.stamp_s:.3f} s: tracks reset"
+            self._problems.report(_Problem.RESTART, text)
+            self._flow.reset()
+        elif _resumed_after_gap(self._problems, "optical_flow", self._guard, msg.stamp_s,
+                                self._run.safety.lost_timeout_s):  # fmt: skip
             self._flow.reset()
         if self._size is not None and frame.shape != self._size:
-            self._log(
+            self._problems.report(
+                _Problem.SIZE,
                 f"optical_flow: image size changed from {self._size[1]}x{self._size[0]} to "
-                f"{frame.shape[1]}x{frame.shape[0]}: tracks reset"
+                f"{frame.shape[1]}x{frame.shape[0]}: tracks reset",
             )
             self._flow.reset()
         self._size = frame.shape
@@ -115,7 +122,7 @@ class OpticalFlowCore:
         try:
             field = self._flow.update(frame, msg.stamp_s)
         except (TaunavError, cv2.error) as exc:
-            self._problems.report("image", f"optical_flow: image dropped: {exc}")
+            self._problems.report(_Problem.IMAGE, f"optical_flow: image dropped: {exc}")
             self._flow.reset()
             return None
         self._problems.recovered()

@@ -14,6 +14,7 @@ from taunav.ros.nodes.common import (
     _check_type,
     _default_log,
     _Intrinsics,
+    _Problem,
     _Problems,
     _run_with,
     _Stamp,
@@ -129,7 +130,7 @@ class TauCore(_CameraInput):
         try:
             field = flow_from_wire(msg)
         except TaunavError as exc:
-            self._problems.report("flow", f"tau_computation: OpticalFlow dropped: {exc}")
+            self._problems.report(_Problem.FLOW, f"tau_computation: OpticalFlow dropped: {exc}")
             return None
         verdict = self._guard.check(field.stamp_s, clock_reset_s=self._run.safety.clock_reset_s)
         if verdict is _Stamp.STALE:
