@@ -9,6 +9,8 @@ Pure code: region taus in, velocity commands out, on an explicit clock (thesis c
 - :mod:`taunav.control.centre`: is the centre tau a surface ahead or sensor noise?
 - :mod:`taunav.control.recovery`: leaving a stop (wait, creep, back off, turn) or declaring
   the way blocked.
+- :mod:`taunav.control.choose`: the law a scene acts on (CHOOSEACTION of Algorithm 1).
+- :mod:`taunav.control.outputs`: what the controller pools and what it gives (ControlOutput).
 - :mod:`taunav.control.spa`: Algorithm 1, and a continuous mode for comparison.
 - :mod:`taunav.config.control`: the configuration tree ``ControllerConfig``.
 """
@@ -28,6 +30,7 @@ from taunav.config.control import (
     at_speed,
 )
 from taunav.control.centre import CentreTrack, centre_confirmed, update_centre_track
+from taunav.control.choose import choose_yaw_rate
 from taunav.control.laws import (
     BalancingForm,
     Side,
@@ -50,6 +53,7 @@ from taunav.control.obstacle import (
     roomier_side,
     step_obstacle,
 )
+from taunav.control.outputs import ControlOutput, Phase, PooledSample, TauPool
 from taunav.control.recovery import (
     RecoveryDecision,
     RecoveryPhase,
@@ -67,14 +71,7 @@ from taunav.control.scene import (
     side_imbalance_s,
     update_scene,
 )
-from taunav.control.spa import (
-    ControlOutput,
-    Phase,
-    PooledSample,
-    SpaController,
-    TauPool,
-    choose_yaw_rate,
-)
+from taunav.control.spa import SpaController
 
 __all__ = [
     "BalancingForm",

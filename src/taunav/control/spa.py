@@ -5,10 +5,12 @@ field of one frame (or None) and that frame's stamp (simulation or ROS time, nev
 
 Sense-Perceive-Act (``spa.enabled``): sense = drive straight for ``alpha_s`` while the flow
 fields are pooled in a tau accumulator; perceive = the pooled region taus are classified
-(:mod:`taunav.control.scene`) and one action is chosen (:func:`choose_yaw_rate`, the obstacle
-manoeuvre); act = that action is held for ``beta_s``; then the accumulator is reset and the next
-sense phase starts. Continuous mode: every frame is perceived on a sliding window of the latest
-``continuous_window_s`` of flow, and the action is applied at once.
+(:mod:`taunav.control.scene`) and one action is chosen (:mod:`taunav.control.choose`, the
+obstacle manoeuvre); act = that action is held for ``beta_s``; then the accumulator is reset
+and the next sense phase starts. Continuous mode: every frame is perceived on a sliding window
+of the latest ``continuous_window_s`` of flow, and the action is applied at once. What goes in
+and out (:class:`ControlOutput`, :class:`Phase`, the :class:`TauPool` protocol) is defined in
+:mod:`taunav.control.outputs` and re-exported here.
 
 Timing, at a stamp ``t``:
 
@@ -49,11 +51,10 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from dataclasses import dataclass, replace
-from enum import Enum
-from typing import TYPE_CHECKING, Any, Final, Protocol
+from dataclasses import replace
+from typing import TYPE_CHECKING, Final
 
-from taunav.config.control import ControllerConfig, LawsConfig, SingleWallSetpoint, at_speed
+from taunav.config.control import ControllerConfig, at_speed
 from taunav.config.run import DEFAULT_SPEED_MPS
 from taunav.control.centre import (
     CentreTrack,
@@ -61,17 +62,8 @@ from taunav.control.centre import (
     scaled_taus,
     update_centre_track,
 )
-from taunav.control.laws import (
-    TAU_LIMIT_S,
-    BalancingForm,
-    balancing_form,
-    saturate_speed,
-    saturate_yaw_rate,
-    single_wall,
-    single_wall_region,
-    tau_balancing,
-    turn_balancing,
-)
+from taunav.control.choose import choose_yaw_rate, single_wall_setpoint
+from taunav.control.laws import saturate_speed, saturate_yaw_rate
 from taunav.control.obstacle import (
     ObstacleAction,
     ObstaclePhase,
@@ -80,6 +72,7 @@ from taunav.control.obstacle import (
     roomier_side,
     step_obstacle,
 )
+from taunav.control.outputs import ControlOutput, Phase, PooledSample, TauPool
 from taunav.control.recovery import (
     RecoveryPhase,
     RecoveryState,
@@ -124,120 +117,6 @@ BLIND_FRAMES: Final = 3
 #: (OpticalFlow.dt: up to ~2e-9 s off at 30 Hz): a phase ends, and a field counts as inside
 #: it, this close to its bound. Frames are milliseconds apart, so nothing else is this close.
 _TIME_EPS_S: Final = 1.0e-6
-
-
-class PooledSample(Protocol):
-    """What the controller pools: a measurement over the interval ``(stamp - dt_s, stamp]``.
-
-    A :class:`~taunav.types.FlowField` (one frame pair) or the
-    :class:`~taunav.perception.FrameSamples` of one (e.g. from a TauValues message).
-    """
-
-    @property
-    def dt_s(self) -> float:
-        """Length of the measured interval, seconds, > 0."""
-
-    @property
-    def n_seen(self) -> int:
-        """Features the camera saw in this frame (with a tau or not), >= 0."""
-
-
-class TauPool(Protocol):
-    """What the controller needs of a tau accumulator.
-
-    ``taunav.perception.TauAccumulator`` pools FlowFields or their FrameSamples (per-feature
-    taus, one trimmed mean per region at the end): the one pooling rule of
-    :mod:`taunav.pipeline.stages`.
-    """
-
-    def add(self, field: Any) -> None:  # Any: each pool takes its own sample type
-        """Pool one sample (the one given to :meth:`SpaController.step`)."""
-
-    def result(self) -> RoiTaus:
-        """Region taus over everything pooled since the last reset, seconds, NaN = missing."""
-
-    def reset(self) -> None:
-        """Forget everything pooled."""
-
-    @property
-    def n_frames(self) -> int:
-        """Samples pooled since the last reset."""
-
-
-class Phase(Enum):
-    """Phase of the cycle; ``.value`` is the ``phase`` column of trajectory.csv."""
-
-    SENSE = "sense"
-    ACT = "act"
-    CONTINUOUS = "continuous"
-
-
-@dataclass(frozen=True)
-class ControlOutput:
-    """What the controller decided at one step.
-
-    Attributes:
-        command: Velocity command for the robot (finite, saturated).
-        phase: SENSE, ACT or CONTINUOUS.
-        mode: The scene the controller acts on (OBSTACLE during the whole manoeuvre).
-        roi_taus: The region taus perceived at this step; None when the step did not perceive.
-        perceived: Whether this step ran the perceive step (classify and choose an action).
-        stopped: Whether the command is a safety stop (lost too long, unresolved obstacle,
-            a surface across the path, waiting in the recovery, blocked).
-        obstacle_phase: State of the obstacle manoeuvre.
-        recovery: State of the recovery from a stop (IDLE in the normal cycle).
-        blocked: The controller has declared the way blocked: zero speed from here on.
-    """
-
-    command: Command
-    phase: Phase
-    mode: Scene
-    roi_taus: RoiTaus | None = None
-    perceived: bool = False
-    stopped: bool = False
-    obstacle_phase: ObstaclePhase = ObstaclePhase.IDLE
-    recovery: RecoveryPhase = RecoveryPhase.IDLE
-    blocked: bool = False
-
-
-def choose_yaw_rate(
-    scene: Scene, taus: RoiTaus, *, laws: LawsConfig, c_single_wall_s: float | None = None
-) -> float:
-    """The motion primitive of ``scene`` applied to ``taus`` (CHOOSEACTION of Algorithm 1).
-
-    CORRIDOR: Tau Balancing (eq. 6.4 or its two-region forms, ch. 8.1); TURN_*: the turn form
-    with the turn gains (ch. 8.2), or without a complete pair the saturated yaw rate towards
-    the turn's side; SINGLE_WALL_*: Single Wall (eq. 7.3 / 7.6) on the far region
-    when valid (ch. 8.3); OBSTACLE and LOST: 0 (the obstacle manoeuvre is chosen elsewhere).
-    A scene whose regions are missing also gives 0: no law ever sees a NaN.
-
-    Args:
-        scene: Mode to act on.
-        taus: Region taus, seconds.
-        laws: Gains, set-point and saturation.
-        c_single_wall_s: Single Wall set-point, seconds; None = ``laws.c_single_wall_s``.
-
-    Returns:
-        Saturated yaw rate, rad/s, positive = left.
-    """
-    if not scene_applicable(scene, taus):
-        return 0.0
-    u = 0.0
-    if scene is Scene.CORRIDOR:
-        u = tau_balancing(taus, kf=laws.kf, km=laws.km)
-    elif scene in (Scene.TURN_LEFT, Scene.TURN_RIGHT):
-        if balancing_form(taus) is BalancingForm.NONE:
-            # The open side's regions are empty: k'f (tau_open - tau_wall) with an unbounded
-            # tau_open saturates.
-            sign = 1.0 if scene is Scene.TURN_LEFT else -1.0
-            u = sign * laws.yaw_rate_max_radps
-        else:
-            u = turn_balancing(taus, kf_turn=laws.kf_turn, km_turn=laws.km_turn)
-    elif scene in (Scene.SINGLE_WALL_LEFT, Scene.SINGLE_WALL_RIGHT) and scene.side is not None:
-        c_s = laws.c_single_wall_s if c_single_wall_s is None else c_single_wall_s
-        u = single_wall(taus, side=scene.side, k=laws.k_single_wall, c_s=c_s)
-    return saturate_yaw_rate(u, max_radps=laws.yaw_rate_max_radps)
-
 
 #: An inner tau at most this times the far tau on its side (both sides) reads as a surface
 #: across the path: about 1 for a frontal wall; side walls of a corridor read about 2.
@@ -563,7 +442,7 @@ class SpaController:
             self._last_good_s = min(stamp_s, self._seen_s)
             self._free_side = roomier_side(taus, default=self._recovery.side)
         if mode is not previous_mode and mode in (Scene.SINGLE_WALL_LEFT, Scene.SINGLE_WALL_RIGHT):
-            self._c_single_wall_s = self._single_wall_setpoint(mode, taus)
+            self._c_single_wall_s = single_wall_setpoint(mode, taus, laws=laws)
         decision = step_obstacle(
             self._obstacle,
             scene=mode,
@@ -594,15 +473,6 @@ class SpaController:
         else:
             yaw = choose_yaw_rate(mode, taus, laws=laws, c_single_wall_s=self._c_single_wall_s)
         return Command(self._speed_mps, yaw), decision.hold_s
-
-    def _single_wall_setpoint(self, mode: Scene, taus: RoiTaus) -> float:
-        laws = self._effective.laws
-        side = mode.side
-        region = None if side is None else single_wall_region(taus, side)
-        if laws.c_mode is SingleWallSetpoint.FIXED or region is None:
-            return laws.c_single_wall_s
-        tau_s = min(TAU_LIMIT_S, max(-TAU_LIMIT_S, float(getattr(taus, region))))
-        return min(laws.c_max_s, max(laws.c_min_s, tau_s))
 
     # -- recovery ----------------------------------------------------------------------------
 
