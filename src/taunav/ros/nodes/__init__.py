@@ -11,9 +11,12 @@ middleware and these cores.
 Bad input never raises: an ``on_*`` method logs one line through ``log`` (the adapter passes its
 logger's warn) and returns None (or, for the controller, the command in force, or a stop). A
 burst of the same problem (a camera with a wrong encoding at 30 Hz, a replayed stretch of old
-stamps) is logged once, with a count when it ends. Stamps must increase: a repeated or earlier
-stamp is ignored; a jump back by ``safety.clock_reset_s`` or more is a clock restart (a bag
-looping, a simulator reset) and the core starts over.
+stamps) is logged once, with a count when it ends, and each kind of problem logs at most one
+new line every 5 s (a camera alternating good and bad frames makes a burst of each bad one).
+Stamps must increase: a repeated or earlier stamp is ignored; a jump back by
+``safety.clock_reset_s`` or more is a clock restart (a bag looping, a simulator reset) and the
+core starts over. An image more than ``safety.lost_timeout_s`` after the previous one (a camera
+driver that died and came back) starts new tracks: no flow is measured across the silence.
 
 Threads: a core is not thread-safe. Call it from one thread at a time: rclpy's default
 single-threaded executor does; rospy runs every subscriber and timer in a thread of its own, so
