@@ -42,13 +42,14 @@ from lib.machine import pin_threads_env
 pin_threads_env()
 
 import argparse
+import dataclasses
 import json
 import math
 import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import cv2
 import numpy as np
@@ -61,7 +62,9 @@ from taunav.perception import TauAccumulator
 from taunav.perception.roi import RoiLayout
 from taunav.perception.tau import tau_from_flow
 from taunav.pipeline.stages import FlowStage, TauStage
-from taunav.types import FlowField
+
+if TYPE_CHECKING:
+    from taunav.types import FlowField
 
 LATERAL = ("far_left", "left", "right", "far_right")
 
@@ -147,16 +150,8 @@ def derotate(
     turned = rotation @ rays
     rx = cx + focal_px * turned[0] / turned[2]
     ry = cy + focal_px * turned[1] / turned[2]
-    return FlowField(
-        width_px=field.width_px,
-        height_px=field.height_px,
-        dt_s=field.dt_s,
-        x_px=field.x_px,
-        y_px=field.y_px,
-        vx_pxps=(field.x_px - rx) / field.dt_s,
-        vy_pxps=(field.y_px - ry) / field.dt_s,
-        stamp_s=field.stamp_s,
-    )
+    vx, vy = (field.x_px - rx) / field.dt_s, (field.y_px - ry) / field.dt_s
+    return dataclasses.replace(field, vx_pxps=vx, vy_pxps=vy)
 
 
 def consistency(
