@@ -74,6 +74,8 @@ def test_indoor_meets_the_contract() -> None:
         "vignetting": 0.25,
         "gamma": 1.0,
         "faults": (),
+        "gyro_noise_radps": 0.005,
+        "gyro_bias_radps": 0.003,
     }
     assert indoor.enabled
     assert indoor.blurs

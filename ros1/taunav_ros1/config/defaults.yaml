@@ -5,6 +5,7 @@
 # Generated from the code: python -m taunav.ros.ros1.nodes --defaults (a test checks they agree).
 taunav_flow:
   perception:
+    derotation: none  # NONE (default) or IMU: remove the rotational flow predicted from the measured yaw rate and the camera intrinsics from each feature's flow before tau (Derotation; the Tau stage applies it, the tracker ignores it).
     detector: orb  # ORB (default, thesis), FAST or SHI_TOMASI.
     exposure_compensation: true  # TRACKED: before LK, scale each frame to the previous frame's mean gray level, so that an auto-exposure change between the two (a global gain) is not read as motion. LK assumes constant brightness; an 8 % gain step biases the flow of every edge.
     fast_threshold: 20  # FAST (and ORB's internal FAST) intensity threshold, 1-254.
@@ -147,6 +148,7 @@ taunav_combined:
     offset_yaw_rate_radps: 1.0  # Yaw rate of the offset, rad/s, > 0 (also the SINGLE_WALL offset's saturation).
     pass_s: 2.0  # Length of the pass state, seconds, >= 0.
   perception:
+    derotation: none  # NONE (default) or IMU: remove the rotational flow predicted from the measured yaw rate and the camera intrinsics from each feature's flow before tau (Derotation; the Tau stage applies it, the tracker ignores it).
     detector: orb  # ORB (default, thesis), FAST or SHI_TOMASI.
     exposure_compensation: true  # TRACKED: before LK, scale each frame to the previous frame's mean gray level, so that an auto-exposure change between the two (a global gain) is not read as motion. LK assumes constant brightness; an 8 % gain step biases the flow of every edge.
     fast_threshold: 20  # FAST (and ORB's internal FAST) intensity threshold, 1-254.
@@ -260,6 +262,8 @@ taunav_sim:
     # exposure_s:  # Exposure time, s, over which motion blurs the frame, >= 0 and at most one frame period (1 / camera.rate_hz); 0 = no blur. Profiles: 0, 1/120, 1/60.
     # gain_jitter:  # Standard deviation of the log of the per-frame exposure gain (auto exposure flicker), >= 0. Profiles: 0, 0.08, 0.12.
     # gamma:  # Encoding gamma, in [1, 4], for worlds whose gray levels are linear light: out = 255 (v / 255)^(1 / gamma); 1 = off. The bundled worlds' gray levels are already what a camera delivers, so every profile keeps 1 (docs/sensor.md).
+    gyro_bias_radps: 0.003  # The gyro's constant offset, rad/s, finite, either sign. Default 0.003, the residual bias of a MEMS gyro zeroed at start-up; 0 = none.
+    gyro_noise_radps: 0.005  # The robot's gyro: standard deviation of the Gaussian noise of each reading (the mean yaw rate over a frame period), rad/s, >= 0. Default 0.005, a Jackal's MEMS gyro on a moving skid-steer base, in every profile (the profiles are the camera's); 0 = a perfect gyro. Read by perception.derotation = imu.
     # noise_std_gray:  # Gaussian pixel noise, standard deviation in gray levels (0-255, before gamma), >= 0. Profiles: ideal 0, indoor 5, dim 9.
     profile: ideal  # Named numbers: ideal (everything off, the renderer's frames bit for bit), indoor (an ordinary camera in a lit room) or dim (a dim room: longer exposure, more gain, more noise); docs/sensor.md lists them.
     # shading:  # Strength of a light at the camera, in [0, 1]: surfaces seen at a grazing angle or far away are darker, radiance times (1 - shading) + shading * cos(incidence) / (1 + distance / shading_falloff_m); 0 = flat. Profiles: 0, 0.5, 0.7.

@@ -7,6 +7,7 @@
 /**/optical_flow:
   ros__parameters:
     perception:
+      derotation: none
       detector: orb
       exposure_compensation: true
       fast_threshold: 20
@@ -120,6 +121,7 @@
 /**/combined:
   ros__parameters:
     perception:
+      derotation: none
       detector: orb
       exposure_compensation: true
       fast_threshold: 20
@@ -258,4 +260,6 @@
       skip_unused_frames: true
       time_limit_s: 0.0
     sensor:
+      gyro_bias_radps: 0.003
+      gyro_noise_radps: 0.005
       profile: ideal

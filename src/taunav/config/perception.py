@@ -11,9 +11,10 @@ from dataclasses import dataclass
 from enum import Enum
 from typing import Final
 
-from taunav.errors import ConfigError
+from taunav.errors import ConfigError, did_you_mean
 
 __all__ = [
+    "Derotation",
     "Detector",
     "FbCheck",
     "FeaturePosition",
@@ -57,6 +58,20 @@ class Detector(Enum):
     ORB = "orb"
     FAST = "fast"
     SHI_TOMASI = "shi-tomasi"
+
+
+class Derotation(Enum):
+    """Whether the camera's rotation is removed from the flow before tau (eq. 3.8).
+
+    NONE (default): the flow is used as measured, as in the thesis, whose Sense-Perceive-Act
+    cycle senses only while driving straight (3.2). IMU: the rotational flow predicted from the
+    measured yaw rate (gyro or odometry) and the camera's focal length and principal point is
+    removed from each feature's flow (:mod:`taunav.perception.derotation`), so taus measured
+    while turning are those of the translation alone.
+    """
+
+    NONE = "none"
+    IMU = "imu"
 
 
 @dataclass(frozen=True)
@@ -137,6 +152,9 @@ class TrackerConfig:
             mean gray level, so that an auto-exposure change between the two (a global gain)
             is not read as motion. LK assumes constant brightness; an 8 % gain step biases
             the flow of every edge.
+        derotation: NONE (default) or IMU: remove the rotational flow predicted from the
+            measured yaw rate and the camera intrinsics from each feature's flow before tau
+            (:class:`Derotation`; the Tau stage applies it, the tracker ignores it).
     """
 
     mode: TrackerMode = TrackerMode.TRACKED
@@ -160,12 +178,14 @@ class TrackerConfig:
     noise_fast_factor: float = 6.0
     flow_significance: float = 3.0
     exposure_compensation: bool = True
+    derotation: Derotation = Derotation.NONE
 
     def __post_init__(self) -> None:
         mode: object = self.mode  # typed object: callers may pass anything at run time
         if not isinstance(mode, TrackerMode):
             msg = f"TrackerConfig.mode: expected a TrackerMode, got {mode!r}"
             raise ConfigError(msg)
+        _check_derotation(self.derotation)
         detector: object = self.detector
         if not isinstance(detector, Detector):
             msg = f"TrackerConfig.detector: expected a Detector, got {detector!r}"
@@ -278,6 +298,16 @@ def _check_positive(name: str, value: object, *, optional: bool) -> None:
         isinstance(value, (int, float)) and math.isfinite(value) and value > 0.0
     ):
         msg = f"TrackerConfig.{name}: expected a finite number > 0, got {value!r}"
+        raise ConfigError(msg)
+
+
+def _check_derotation(derotation: object) -> None:
+    if not isinstance(derotation, Derotation):
+        names = [d.value for d in Derotation]
+        msg = (
+            f"perception.derotation: expected one of {', '.join(names)}, got {derotation!r}"
+            f"{did_you_mean(str(derotation), names)}"
+        )
         raise ConfigError(msg)
 
 

@@ -11,6 +11,11 @@ scene radiance (shading, :mod:`taunav.sim.renderer`) -> lens (distortion, vignet
 blur) -> sensor (exposure gain, noise) -> gamma encoding and quantisation to uint8
 (:mod:`taunav.sim.sensor`).
 
+``sensor.gyro_noise_radps`` and ``sensor.gyro_bias_radps`` are the robot's gyro (the yaw rate
+that ``perception.derotation = imu`` removes from the flow): a MEMS gyro of the class a
+Jackal carries, the same in every profile, since the profiles describe the camera (numbers and
+reasons: :data:`JACKAL_GYRO_NOISE_RADPS`, :data:`JACKAL_GYRO_BIAS_RADPS`, docs/sensor.md).
+
 ``sensor.faults`` lists camera faults in time (:class:`SensorFault`, DESIGN.md section 9):
 blackout, freeze, exposure_step, occlude_left, occlude_right and drop_burst, each from ``at_s``
 for ``duration_s`` seconds of simulated time; the simulator applies them frame by frame
@@ -28,17 +33,32 @@ from typing import Final
 from taunav.errors import ConfigError, did_you_mean
 
 __all__ = [
+    "JACKAL_GYRO_BIAS_RADPS",
+    "JACKAL_GYRO_NOISE_RADPS",
     "FaultKind",
     "SensorConfig",
     "SensorEffects",
     "SensorFault",
     "SensorProfile",
     "check_faults",
+    "check_gyro",
     "check_shading",
 ]
 
 #: Most renders averaged over one exposure.
 _MAX_BLUR_SAMPLES: Final = 64
+
+#: Standard deviation of one gyro reading (the mean yaw rate over a frame period), rad/s. A
+#: Jackal's MEMS gyros (its built-in IMU; a UM7 or MicroStrain 3DM-GX5 add-on) have a white
+#: noise density of about 0.005-0.01 deg/s/sqrt(Hz): 0.0005-0.001 rad/s over the 30 Hz band of
+#: a 60 Hz reading. On a skid-steer base the vibration of the wheels' scrubbing adds several
+#: times that; 0.005 rad/s (0.29 deg/s) is the reading's spread on a moving robot.
+JACKAL_GYRO_NOISE_RADPS: Final = 0.005
+#: Constant offset of every gyro reading, rad/s. A MEMS gyro is zeroed at start-up, and its
+#: zero-rate output then drifts with temperature by tenths of a degree per second (the
+#: MPU-9250's +-0.24 deg/s over its range; a GX5's turn-on repeatability 0.04 deg/s):
+#: 0.003 rad/s (0.17 deg/s) is the residual bias of an ordinary run.
+JACKAL_GYRO_BIAS_RADPS: Final = 0.003
 
 
 class SensorProfile(Enum):
@@ -98,6 +118,22 @@ def check_shading(shading: object, shading_falloff_m: object) -> tuple[float, fl
         _number("shading", shading, low=0.0, high=1.0),
         _number("shading_falloff_m", shading_falloff_m, low=0.0),
     )
+
+
+def check_gyro(noise_radps: object, bias_radps: object) -> tuple[float, float]:
+    """Validated (gyro_noise_radps, gyro_bias_radps).
+
+    Raises:
+        ConfigError: Naming ``sensor.gyro_noise_radps`` (a finite number >= 0) or
+            ``sensor.gyro_bias_radps`` (a finite number).
+    """
+    bias = math.nan
+    if not isinstance(bias_radps, bool) and isinstance(bias_radps, int | float):
+        bias = float(bias_radps)
+    if not math.isfinite(bias):
+        msg = f"sensor.gyro_bias_radps: expected a finite number (rad/s), got {bias_radps!r}"
+        raise ConfigError(msg)
+    return _number("gyro_noise_radps", noise_radps, low=0.0), bias
 
 
 def _fault_number(name: str, value: object, *, positive: bool) -> float:
@@ -189,7 +225,7 @@ def check_faults(faults: object) -> tuple[SensorFault, ...]:
 class SensorEffects:
     """The resolved sensor numbers the simulator applies (:meth:`SensorConfig.resolve`).
 
-    The defaults switch every effect off. Gains and noise act on the renderer's gray levels as
+    The defaults switch every effect on the frames off (the gyro is a Jackal's). Gains and noise act on the renderer's gray levels as
     they are; ``gamma`` > 1 treats them as linear light and encodes the result last.
 
     Attributes:
@@ -212,6 +248,11 @@ class SensorEffects:
             2.2 = the usual camera encoding.
         faults: Camera faults in time (:class:`SensorFault`), applied frame by frame by the
             simulator (:mod:`taunav.sim.faults`); none by default.
+        gyro_noise_radps: Standard deviation of the gyro's Gaussian noise on each reading (the
+            mean yaw rate over a frame period), rad/s, >= 0; 0 = none. Not a frame effect:
+            the default is a Jackal's gyro (:data:`JACKAL_GYRO_NOISE_RADPS`).
+        gyro_bias_radps: Constant offset of every gyro reading, rad/s, finite (either sign);
+            0 = none. Default :data:`JACKAL_GYRO_BIAS_RADPS`.
     """
 
     noise_std_gray: float = 0.0
@@ -224,9 +265,14 @@ class SensorEffects:
     vignetting: float = 0.0
     gamma: float = 1.0
     faults: tuple[SensorFault, ...] = ()
+    gyro_noise_radps: float = JACKAL_GYRO_NOISE_RADPS
+    gyro_bias_radps: float = JACKAL_GYRO_BIAS_RADPS
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "faults", check_faults(self.faults))
+        noise, bias = check_gyro(self.gyro_noise_radps, self.gyro_bias_radps)
+        object.__setattr__(self, "gyro_noise_radps", noise)
+        object.__setattr__(self, "gyro_bias_radps", bias)
         for name in ("noise_std_gray", "gain_jitter", "exposure_s"):
             object.__setattr__(self, name, _number(name, getattr(self, name), low=0.0))
         samples: object = self.blur_samples
@@ -335,6 +381,12 @@ class SensorConfig:
             ``duration_s`` (> 0) and, for exposure_step only, ``gain`` (> 0); e.g.
             ``[{kind: blackout, at_s: 8.0, duration_s: 1.0}]``. Default none; no profile has
             any (docs/sensor.md "Faults").
+        gyro_noise_radps: The robot's gyro: standard deviation of the Gaussian noise of each
+            reading (the mean yaw rate over a frame period), rad/s, >= 0. Default 0.005, a
+            Jackal's MEMS gyro on a moving skid-steer base, in every profile (the profiles are
+            the camera's); 0 = a perfect gyro. Read by ``perception.derotation = imu``.
+        gyro_bias_radps: The gyro's constant offset, rad/s, finite, either sign. Default
+            0.003, the residual bias of a MEMS gyro zeroed at start-up; 0 = none.
     """
 
     profile: SensorProfile = SensorProfile.IDEAL
@@ -348,6 +400,8 @@ class SensorConfig:
     vignetting: float | None = None
     gamma: float | None = None
     faults: tuple[SensorFault, ...] = ()
+    gyro_noise_radps: float = JACKAL_GYRO_NOISE_RADPS
+    gyro_bias_radps: float = JACKAL_GYRO_BIAS_RADPS
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "faults", check_faults(self.faults))
@@ -369,7 +423,7 @@ class SensorConfig:
             f.name: getattr(self, f.name)
             for f in dataclasses.fields(self)
             if f.name not in ("profile", "faults") and getattr(self, f.name) is not None
-        }
+        }  # the gyro's numbers are not the profile's: always given
         if self.faults:
             overrides["faults"] = self.faults
         return dataclasses.replace(base, **overrides) if overrides else base

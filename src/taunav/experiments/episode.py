@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from taunav.config import config_to_dict
+from taunav.config.perception import Derotation
 from taunav.config.run import RunConfig, SimConfig, run_config
 from taunav.experiments.metrics import EpisodeMetrics
 from taunav.io.atomic import write_text_atomic
@@ -135,9 +136,15 @@ def run_episode(
     options = render_options(cfg.sensor, mip_filter=cfg.sim.mip_filter)
     renderer = Renderer(world_obj, cfg.camera, options=options)
     env = make_from_config(world_obj, cfg, renderer=renderer)
-    # A distorted camera's pipeline knows its calibration and undistorts, like a real robot's.
+    # A distorted camera's pipeline knows its calibration and undistorts, like a real robot's;
+    # derotation needs the focal length, so a derotating pipeline knows it too (its principal
+    # point is the one the pipeline uses without, so the taus are the same).
     distorted = cfg.camera.has_distortion
-    intrinsics = camera_intrinsics(cfg.camera) if distorted else None
+    intrinsics = (
+        camera_intrinsics(cfg.camera)
+        if distorted or cfg.perception.derotation is Derotation.IMU
+        else None
+    )
     pipeline = Pipeline(cfg.pipeline(undistort=distorted), intrinsics=intrinsics)
     layout = pipeline.layout
     out = None if out_dir is None else Path(out_dir)
@@ -172,7 +179,8 @@ def run_episode(
                     pipeline.reset_tracks()
                     after_gap = False
                 frame = obs
-            result = pipeline.step(frame, stamp_s)
+            # The gyro's reading over the frame period (the pipeline integrates it over gaps).
+            result = pipeline.step(frame, stamp_s, yaw_rate_radps=info["gyro_yaw_rate_radps"])
             flow, step = result.flow, result.output
             record.add(stamp_s, info, step)
             last_taus = step.roi_taus if step.roi_taus is not None else last_taus
@@ -183,6 +191,7 @@ def run_episode(
                     index=len(record.t_s) - 1, stamp_s=stamp_s,
                     image=obs if info["frame_rendered"] else None, flow=flow, step=step,
                     command=step.command, pose=info["pose"],
+                    yaw_rate_radps=info["gyro_yaw_rate_radps"],
                 ))  # fmt: skip
             if env.done or step.blocked:  # the controller declared the way blocked: end here
                 break

@@ -26,21 +26,34 @@ one with 300, and leave the centre region (1/12 of the width) missing most of th
 intrinsics when known (CameraInfo, ``--camera-info``), else from ``principal_point_px`` when
 given (``camera.principal_x_px`` / ``principal_y_px``), else from the image centre
 ``((W - 1) / 2, (H - 1) / 2)`` in OpenCV pixel coordinates (pixel centres at integers).
+
+**Derotation** (``perception.derotation``): with ``imu`` the Tau stage removes the rotational
+flow of the measured yaw rate (the mean over the field's interval) from each feature's flow
+before tau (:func:`~taunav.perception.derotation.derotate_flow`, after undistortion: the
+rotation is a pinhole homography). It needs the focal length, so the intrinsics (CameraInfo,
+``--camera-info``, or the simulator's camera). A field that comes without a yaw rate, or
+before the intrinsics are known, is used as measured, never derotated by zero: the stage warns
+once per cause and says so in :attr:`TauStageOutput.derotation` and :attr:`TauStage.
+derotation_stats`.
 """
 
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
+from enum import Enum
 from typing import TYPE_CHECKING
 
 import numpy as np
 
+from taunav.config.perception import Derotation
 from taunav.config.run import PipelineConfig, check_optional_point
 from taunav.control.scene import Scene
 from taunav.control.spa import DEFAULT_SPEED_MPS, ControlOutput, Phase, SpaController
 from taunav.errors import InputError
 from taunav.perception.accumulate import FrameSamples, TauAccumulator, frame_samples
+from taunav.perception.derotation import derotate_flow
 from taunav.perception.flow import FeatureTracker, TrackerConfig
 from taunav.perception.intrinsics import CameraIntrinsics, undistort_flow
 from taunav.perception.roi import RegionTaus, RoiLayout, TauFilterConfig
@@ -53,6 +66,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "ControlStage",
+    "DerotationStatus",
     "FlowStage",
     "PipelineConfig",
     "TauStage",
@@ -149,6 +163,32 @@ class FlowStage:
         return None if flow is None else flow_at_wire_precision(flow)
 
 
+class DerotationStatus(Enum):
+    """What the Tau stage did about the camera's rotation for one field."""
+
+    #: ``perception.derotation = none``: the flow as measured.
+    OFF = "off"
+    #: The rotational flow of the given yaw rate was removed.
+    APPLIED = "applied"
+    #: Derotation asked for, but no yaw rate came with the field: the flow as measured.
+    NO_YAW_RATE = "no_yaw_rate"
+    #: Derotation asked for, but the focal length is unknown (no intrinsics yet).
+    NO_INTRINSICS = "no_intrinsics"
+
+
+_DEROTATION_WARNINGS = {
+    DerotationStatus.NO_YAW_RATE: (
+        "perception.derotation=imu but a flow field came without a yaw rate (no IMU or "
+        "odometry reading for its interval); its taus are computed from the flow as measured, "
+        "rotation included"
+    ),
+    DerotationStatus.NO_INTRINSICS: (
+        "perception.derotation=imu needs the camera's focal length, but no intrinsics are "
+        "known (CameraInfo or --camera-info); the flow is used as measured, rotation included"
+    ),
+}
+
+
 @dataclass(frozen=True)
 class TauStageOutput:
     """What the Tau Computation stage makes of one flow field.
@@ -157,12 +197,14 @@ class TauStageOutput:
         samples: Per-feature taus by region, float32-rounded: what the controller pools.
         frame_taus: The thesis's per-frame region taus of these samples (section 5.2: trim,
             average, missing below ``tau.min_count``): TauValues' contract fields.
-        field: The flow the taus were computed from (undistorted when asked).
+        field: The flow the taus were computed from (undistorted and derotated when asked).
+        derotation: Whether the rotation was removed (:class:`DerotationStatus`).
     """
 
     samples: FrameSamples
     frame_taus: RegionTaus
     field: FlowField
+    derotation: DerotationStatus = DerotationStatus.OFF
 
 
 class TauStage:
@@ -174,6 +216,8 @@ class TauStage:
         principal_point_px: (cx, cy) when no intrinsics are known; None (or a None component)
             = the image centre (along that axis).
         undistort: Undistort feature positions with the intrinsics' distortion before tau.
+        derotation: Remove the rotational flow of the measured yaw rate before tau (module
+            docstring); needs the intrinsics and a yaw rate with each field.
     """
 
     def __init__(
@@ -183,12 +227,20 @@ class TauStage:
         config: TauFilterConfig,
         principal_point_px: tuple[float | None, float | None] | None = None,
         undistort: bool = False,
+        derotation: Derotation = Derotation.NONE,
     ) -> None:
         self._layout = layout
         self._config = config
         self._fixed_point = check_optional_point("TauStage", principal_point_px) or (None, None)
         self._undistort = undistort
         self._intrinsics: CameraIntrinsics | None = None
+        given: object = derotation
+        if not isinstance(given, Derotation):
+            msg = f"TauStage derotation: expected a Derotation, got {given!r}"
+            raise InputError(msg)
+        self._derotation = derotation
+        self._derotation_stats = {status.value: 0 for status in DerotationStatus}
+        self._warned: set[DerotationStatus] = set()
 
     @property
     def layout(self) -> RoiLayout:
@@ -210,6 +262,16 @@ class TauStage:
         """Whether feature positions are undistorted before tau."""
         return self._undistort
 
+    @property
+    def derotation(self) -> Derotation:
+        """Whether the rotational flow of the measured yaw rate is removed before tau."""
+        return self._derotation
+
+    @property
+    def derotation_stats(self) -> dict[str, int]:
+        """Fields by :class:`DerotationStatus` value since construction (a copy)."""
+        return dict(self._derotation_stats)
+
     def set_intrinsics(self, intrinsics: CameraIntrinsics | None) -> None:
         """Measure tau from these intrinsics' principal point (None: back to the default)."""
         given: object = intrinsics
@@ -228,11 +290,24 @@ class TauStage:
             (height - 1) / 2.0 if cy is None else cy,
         )
 
-    def update(self, field: FlowField) -> TauStageOutput:
-        """Per-feature taus of one flow field by region, and its per-frame region taus."""
+    def update(self, field: FlowField, *, yaw_rate_radps: float | None = None) -> TauStageOutput:
+        """Per-feature taus of one flow field by region, and its per-frame region taus.
+
+        Args:
+            field: The flow field.
+            yaw_rate_radps: The camera's mean yaw rate over the field's interval, rad/s,
+                counter-clockwise from above positive; used with ``derotation = imu`` only.
+                None = not measured: the field is used as measured (warned once).
+
+        Raises:
+            InputError: For a yaw rate that is not a finite number.
+        """
         if self._undistort and self._intrinsics is not None:
             field = undistort_flow(field, self._intrinsics)
         point = self.principal_point_px(width=field.width_px, height=field.height_px)
+        status = DerotationStatus.OFF
+        if self._derotation is Derotation.IMU:
+            status, field = self._derotate(field, yaw_rate_radps, point)
         samples = frame_samples(
             field,
             layout=self._layout,
@@ -241,7 +316,27 @@ class TauStage:
         ).as_float32()
         one_frame = TauAccumulator(self._layout, config=self._config)
         one_frame.add(samples)
-        return TauStageOutput(samples, one_frame.result_regions(), field)
+        return TauStageOutput(samples, one_frame.result_regions(), field, status)
+
+    def _derotate(
+        self, field: FlowField, yaw_rate_radps: float | None, point: tuple[float, float]
+    ) -> tuple[DerotationStatus, FlowField]:
+        if yaw_rate_radps is None:
+            status = DerotationStatus.NO_YAW_RATE
+        elif self._intrinsics is None:
+            status = DerotationStatus.NO_INTRINSICS
+        else:
+            scaled = self._intrinsics.scaled_to(width=field.width_px, height=field.height_px)
+            field = derotate_flow(
+                field, yaw_rate_radps=yaw_rate_radps, focal_px=scaled.fx, principal_point_px=point
+            )
+            status = DerotationStatus.APPLIED
+        self._derotation_stats[status.value] += 1
+        if status in _DEROTATION_WARNINGS and status not in self._warned:
+            self._warned.add(status)
+            text = _DEROTATION_WARNINGS[status]
+            warnings.warn(f"TauStage: {text} (warned once per stage)", UserWarning, stacklevel=3)
+        return status, field
 
 
 class ControlStage:

@@ -9,6 +9,11 @@ physics step, and returns the new frame (DESIGN.md section 8).
 Unlike Gymnasium there is no reward: `step` returns `(obs, terminated, truncated, info)`.
 `terminated` is set on a collision or when the robot's centre enters the goal disc; `truncated`
 when the time limit is reached without termination (never both).
+
+The robot carries a gyro (``sensor.gyro_noise_radps``, ``sensor.gyro_bias_radps``,
+`taunav.sim.sensor.Gyro`): each frame's `info["gyro_yaw_rate_radps"]` is the mean yaw rate over
+the frame period that ended at it, with bias and seeded noise, what an IMU averaged over the
+frame interval reports; `info["true_yaw_rate_radps"]` is that mean without them.
 """
 
 from __future__ import annotations
@@ -42,6 +47,7 @@ from taunav.sim.robot import (
 )
 from taunav.sim.sensor import (
     FrameEffects,
+    Gyro,
     Sensor,
     SensorConfig,
     SensorEffects,
@@ -163,7 +169,12 @@ class NavEnv:
     `yaw_rate_radps`, `lateral_speed_mps` (the velocity applied during the last physics step),
     `command` (the Command requested; None at reset), `physics_steps` (taken this frame),
     `ground_truth` (GroundTruthAccessor: call it for the renderer's ground truth at `pose`),
-    `frame_rendered` (False when `step(..., render=False)` made no new image), `sensor_faults`.
+    `frame_rendered` (False when `step(..., render=False)` made no new image), `sensor_faults`,
+    `true_yaw_rate_radps` (the mean yaw rate over the frame period that ended at this frame,
+    wrapped heading change over the period; 0 at reset) and `gyro_yaw_rate_radps` (the gyro's
+    reading of it: plus ``sensor.gyro_bias_radps`` and Gaussian noise of
+    ``sensor.gyro_noise_radps``, from a child Generator of its own, so the gyro changes no
+    camera frame).
 
     Args:
         world: The world to drive in.
@@ -240,7 +251,7 @@ class NavEnv:
             if renderer is None
             else renderer
         )
-        self._sensor_stage = Sensor(self._sensor, self._camera)
+        self._sensor_stage, self._gyro = Sensor(self._sensor, self._camera), Gyro(self._sensor)
         self._obstacles = obstacles_from_world(world)
 
         self._state: RobotState | None = None
@@ -401,7 +412,9 @@ class NavEnv:
             raise WorldError(msg)
 
         self._seed = seed
-        self._sensor_rng = rng.spawn(1)[0]
+        # Two children: the first is the camera's as it always was (spawn(2)[0] is spawn(1)[0]).
+        self._sensor_rng, gyro_rng = rng.spawn(2)
+        self._gyro.start(gyro_rng)
         state = RobotState(pose=pose)
         self._state = state
         self._frame_index = 0
@@ -459,6 +472,7 @@ class NavEnv:
         requested = check_command(command)
 
         dt_s = self.physics_dt_s
+        heading_before = state.pose.theta_rad
         clearance = math.inf
         floor_m = self._clearance_floor_m
         steps = 0
@@ -483,6 +497,8 @@ class NavEnv:
                 break
         self._clearance_floor_m = floor_m
         self._state = state
+        # The mean yaw rate over the frame period (a frame turns far less than pi).
+        self._gyro.sample(wrap_angle_rad(state.pose.theta_rad - heading_before) * self._rate_hz)
         self._frame_index += 1
         terminated = self._collided or self._goal_reached
         self._truncated = not terminated and self._frame_index >= self._max_frames
@@ -609,6 +625,8 @@ class NavEnv:
             "physics_steps": physics_steps,
             "ground_truth": GroundTruthAccessor(self._renderer, pose),
             "sensor_faults": tuple(kind.value for kind in self._faults.kinds),
+            "true_yaw_rate_radps": self._gyro.latest[0],
+            "gyro_yaw_rate_radps": self._gyro.latest[1],
         }
 
 

@@ -17,6 +17,10 @@ uint8 (:func:`apply_sensor_effects`). A dropped frame never reaches the
 consumer; the environment then repeats the last delivered frame and flags it (see
 `taunav.sim.env`).
 
+The robot's gyro (:class:`Gyro`: ``sensor.gyro_noise_radps``, ``sensor.gyro_bias_radps``) reads
+the mean yaw rate over each frame period plus a constant bias and Gaussian noise; its draws
+come from a Generator of its own, so a gyro changes no camera frame.
+
 Every random draw comes from a `numpy.random.Generator` the caller passes (the environment uses a
 child of the episode's Generator), in a fixed order per frame, so a seed fixes the result.
 """
@@ -40,6 +44,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "FrameEffects",
+    "Gyro",
     "Sensor",
     "SensorConfig",
     "SensorEffects",
@@ -309,3 +314,58 @@ class Sensor:
             vignette=self.vignette,
             gamma_lut=self._gamma_lut,
         )
+
+
+class Gyro:
+    """The robot's yaw-rate gyro: the true mean rate over a frame plus bias and noise.
+
+    One reading per frame: ``true + gyro_bias_radps + N(0, gyro_noise_radps^2)``, the noise
+    drawn from the Generator passed (one standard normal per reading, drawn even when the
+    noise is 0, so the sequence of draws does not depend on the numbers).
+
+    An environment :meth:`start` s it with the episode's Generator and takes one
+    :meth:`sample` per frame; :attr:`latest` is the frame's (true, reading) pair.
+
+    Args:
+        config: The ``sensor`` section or its resolved effects; None = ``SensorEffects()``
+            (a Jackal's gyro).
+    """
+
+    def __init__(self, config: SensorConfig | SensorEffects | None) -> None:
+        effects = SensorEffects() if config is None else resolve_sensor(config)
+        self.noise_radps: float = effects.gyro_noise_radps
+        self.bias_radps: float = effects.gyro_bias_radps
+        self._rng: np.random.Generator | None = None
+        #: (true mean yaw rate, reading) of the latest sample, rad/s.
+        self.latest: tuple[float, float] = (0.0, 0.0)
+
+    def start(self, rng: np.random.Generator) -> None:
+        """Start an episode: draw from ``rng`` from now on, and read the robot at rest."""
+        self._rng = rng
+        self.sample(0.0)
+
+    def sample(self, true_yaw_rate_radps: float) -> float:
+        """Read one frame whose true mean yaw rate is given; kept in :attr:`latest`.
+
+        Raises:
+            InputError: Before :meth:`start`, or for a non-finite true rate.
+        """
+        if self._rng is None:
+            msg = "Gyro.sample: no Generator; call start(rng) first"
+            raise InputError(msg)
+        reading = self.read(self._rng, true_yaw_rate_radps)
+        self.latest = (float(true_yaw_rate_radps), reading)
+        return reading
+
+    def read(self, rng: np.random.Generator, true_yaw_rate_radps: float) -> float:
+        """The reading of one frame whose true mean yaw rate is ``true_yaw_rate_radps``.
+
+        Raises:
+            InputError: For a non-finite true rate.
+        """
+        true = float(true_yaw_rate_radps)
+        if not math.isfinite(true):
+            msg = f"Gyro.read: expected a finite yaw rate, got {true_yaw_rate_radps!r}"
+            raise InputError(msg)
+        noise = float(rng.standard_normal())
+        return true + self.bias_radps + self.noise_radps * noise

@@ -90,6 +90,8 @@ class ObservedFrame:
         command: The command sent for this frame: ``step.command`` in a run; in a replay the
             node's command, a stop while its perception is lost.
         pose: The robot's pose when the frame was taken (simulator only; None in a replay).
+        yaw_rate_radps: The yaw rate reading given to the pipeline with the frame (the
+            simulator's gyro over the frame period); None when there was none.
     """
 
     index: int
@@ -99,6 +101,7 @@ class ObservedFrame:
     step: ControlOutput
     command: Command
     pose: Pose2D | None = None
+    yaw_rate_radps: float | None = None
 
 
 class FrameObserver(Protocol):
