@@ -28,16 +28,19 @@ import math
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Final
 
+from taunav.control.scene import Scene, classify_scene
 from taunav.errors import InputError
+from taunav.types import RoiTaus
 
 if TYPE_CHECKING:
-    from taunav.config.control import RecoveryConfig
-    from taunav.types import RoiTaus
+    from taunav.config.control import RecoveryConfig, SceneConfig
 
 __all__ = [
     "MAX_TRACK_TURN_RAD",
+    "CentreReading",
     "CentreTrack",
     "centre_confirmed",
+    "read_centre",
     "scaled_taus",
     "update_centre_track",
 ]
@@ -45,6 +48,10 @@ __all__ = [
 #: A heading change above this between two perceive steps restarts the track, radians: the
 #: centre region of the default camera is about 0.3 rad wide (1/12 of a 122 degree view).
 MAX_TRACK_TURN_RAD: Final = 0.3
+
+#: An inner tau at most this times the far tau on its side (both sides) reads as a surface
+#: across the path: about 1 for a frontal wall; side walls of a corridor read about 2.
+_WALL_RATIO: Final = 1.25
 
 
 @dataclass(frozen=True)
@@ -153,3 +160,65 @@ def scaled_taus(taus: RoiTaus, factor: float) -> RoiTaus:
         right=taus.right * factor,
         far_right=taus.far_right * factor,
     )
+
+
+@dataclass(frozen=True)
+class CentreReading:
+    """What one perceive step shows ahead, its centre reading judged by the track.
+
+    Attributes:
+        taus: The region taus at the cruising speed; an unconfirmed centre that would make the
+            scene an obstacle is left out (NaN).
+        centre_s: The confirmed centre tau at the cruising speed, seconds; NaN = unconfirmed.
+        ahead_s: A surface across the path to stop for, seconds at the cruising speed: the
+            centre confirmed with one more agreeing reading, or the larger inner tau once each
+            inner tau is at most 1.25 times the far tau on its side (a wall; close up, the
+            centre region alone may see too few features), whichever is smaller; NaN = none.
+    """
+
+    taus: RoiTaus
+    centre_s: float
+    ahead_s: float
+
+
+def read_centre(
+    track: CentreTrack,
+    taus: RoiTaus,
+    *,
+    speed_mps: float,
+    cruise_mps: float,
+    recovery: RecoveryConfig,
+    scene: SceneConfig,
+) -> CentreReading:
+    """Judge one perceive step's taus by the centre track that already holds their reading.
+
+    Args:
+        track: The track after :func:`update_centre_track` with this step's centre.
+        taus: This step's region taus as sensed, seconds; NaN = missing.
+        speed_mps: Forward speed held while sensing, m/s; the taus are scaled to
+            ``cruise_mps`` (the thresholds are set for it) unless that is 0.
+        cruise_mps: The cruising speed, m/s, >= 0.
+        recovery: ``confirm_count`` and ``track_memory`` (:func:`centre_confirmed`).
+        scene: Thresholds of the scene classification (is the centre an obstacle?).
+
+    Returns:
+        The taus to classify, the confirmed centre and the surface ahead.
+    """
+    if speed_mps != cruise_mps and cruise_mps > 0.0:
+        taus = scaled_taus(taus, speed_mps / cruise_mps)
+    confirmed = centre_confirmed(track, recovery)
+    centre_s = taus.centre if confirmed else math.nan
+    # Stopping for the centre alone takes one more agreeing reading than an obstacle.
+    stop_s = taus.centre if centre_confirmed(track, recovery, extra=1) else math.nan
+    # A surface across the whole path: a frontal plane reads about the same tau in every
+    # region, while side walls read smaller taus the farther out the region.
+    across = taus.left <= _WALL_RATIO * taus.far_left and taus.right <= _WALL_RATIO * taus.far_right
+    inner_s = max(taus.left, taus.right) if across else math.nan
+    ahead_s = min((t for t in (stop_s, inner_s) if not math.isnan(t)), default=math.nan)
+    if (
+        not confirmed
+        and not math.isnan(taus.centre)
+        and classify_scene(taus, config=scene) is Scene.OBSTACLE
+    ):
+        taus = replace(taus, centre=math.nan)
+    return CentreReading(taus=taus, centre_s=centre_s, ahead_s=ahead_s)

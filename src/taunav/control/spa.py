@@ -56,12 +56,7 @@ from typing import TYPE_CHECKING, Final
 
 from taunav.config.control import ControllerConfig, at_speed
 from taunav.config.run import DEFAULT_SPEED_MPS
-from taunav.control.centre import (
-    CentreTrack,
-    centre_confirmed,
-    scaled_taus,
-    update_centre_track,
-)
+from taunav.control.centre import CentreTrack, read_centre, update_centre_track
 from taunav.control.choose import choose_yaw_rate, single_wall_setpoint
 from taunav.control.laws import saturate_speed, saturate_yaw_rate
 from taunav.control.obstacle import (
@@ -117,10 +112,6 @@ BLIND_FRAMES: Final = 3
 #: (OpticalFlow.dt: up to ~2e-9 s off at 30 Hz): a phase ends, and a field counts as inside
 #: it, this close to its bound. Frames are milliseconds apart, so nothing else is this close.
 _TIME_EPS_S: Final = 1.0e-6
-
-#: An inner tau at most this times the far tau on its side (both sides) reads as a surface
-#: across the path: about 1 for a frontal wall; side walls of a corridor read about 2.
-_WALL_RATIO: Final = 1.25
 
 #: Obstacle phases whose decisions use the dead-reckoned heading and lateral displacement.
 _DEAD_RECKONED: Final = frozenset({ObstaclePhase.OFFSET, ObstaclePhase.SHIFT, ObstaclePhase.RETURN})
@@ -392,27 +383,17 @@ class SpaController:
             config=recovery,
         )
         self._travelled_m = 0.0
-        if speed_mps != self._speed_mps and self._speed_mps > 0.0:
-            taus = scaled_taus(taus, speed_mps / self._speed_mps)
-        confirmed = centre_confirmed(self._track, recovery)
-        self._centre_s = taus.centre if confirmed else math.nan
-        # Stopping for the centre alone takes one more agreeing reading than an obstacle.
-        stop_s = taus.centre if centre_confirmed(self._track, recovery, extra=1) else math.nan
-        # A surface across the whole path (a wall; close up, the centre region alone may see
-        # too few features): a frontal plane reads about the same tau in every region, while
-        # side walls read smaller taus the farther out the region.
-        across = (
-            taus.left <= _WALL_RATIO * taus.far_left and taus.right <= _WALL_RATIO * taus.far_right
+        reading = read_centre(
+            self._track,
+            taus,
+            speed_mps=speed_mps,
+            cruise_mps=self._speed_mps,
+            recovery=recovery,
+            scene=self._effective.scene,
         )
-        inner_s = max(taus.left, taus.right) if across else math.nan
-        self._ahead_s = min((t for t in (stop_s, inner_s) if not math.isnan(t)), default=math.nan)
-        if (
-            not confirmed
-            and not math.isnan(taus.centre)
-            and classify_scene(taus, config=self._effective.scene) is Scene.OBSTACLE
-        ):
-            return replace(taus, centre=math.nan)
-        return taus
+        self._centre_s = reading.centre_s
+        self._ahead_s = reading.ahead_s
+        return reading.taus
 
     def _near_ahead(self, limit_s: float) -> bool:
         """Whether a surface ahead is confirmed at or below ``limit_s`` (cruising speed)."""
