@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import logging
 import math
+import re
 import time
 from dataclasses import dataclass, replace
 from enum import Enum, StrEnum
@@ -61,6 +62,8 @@ class _Problem(StrEnum):
 #: At most one new line per kind of problem in this many seconds (of the wall clock: the
 #: message stamps of a faulty stream are what cannot be trusted).
 _THROTTLE_S: Final = 5.0
+#: Numbers in a problem's text: masked, so one problem with other values is the same problem.
+_NUMBERS: Final = re.compile(r"[-+]?\d+(?:\.\d+)?")
 
 
 @dataclass
@@ -74,14 +77,15 @@ class _Burst:
 
 
 class _Problems:
-    """Logs problems of each kind at most once per burst and once per ``period_s``.
+    """Logs problems once per burst of a kind, and each problem at most once per ``period_s``.
 
     The first message of a burst is logged and the rest counted until the stream recovers,
     when the count is logged. A stream alternating good and bad messages (a flaky camera at
-    30 Hz) makes a burst of one message each time: a burst that begins within ``period_s`` of
-    the last line of its kind is counted instead, and the count is logged once ``period_s``
-    has passed (with the next line of that kind, or at a recovery), so no problem floods the
-    log and none goes unreported.
+    30 Hz) makes a burst of one message each time: a burst that begins with the problem (its
+    kind and text, numbers aside) logged within the last ``period_s`` is counted instead, and
+    the count is logged once ``period_s`` has passed (with the next line of that kind, or at a
+    recovery), so no problem floods the log, none goes unreported, and another problem of the
+    same kind is still seen.
     """
 
     def __init__(
@@ -95,6 +99,7 @@ class _Problems:
         self._period_s = period_s
         self._clock = clock
         self._bursts: dict[_Problem, _Burst] = {}
+        self._logged_s: dict[tuple[_Problem, str], float] = {}  # when each problem was logged
 
     def _due(self, burst: _Burst, now_s: float) -> bool:
         return burst.last_s is None or now_s - burst.last_s >= self._period_s
@@ -106,7 +111,9 @@ class _Problems:
             return
         burst.active = True
         now_s = self._clock()
-        if not self._due(burst, now_s):
+        key = (kind, _NUMBERS.sub("#", text))
+        last_s = self._logged_s.get(key)
+        if last_s is not None and now_s - last_s < self._period_s:
             burst.logged = False
             burst.pending += 1
             return
@@ -115,6 +122,7 @@ class _Problems:
             f"{text} (further {kind} problems are counted until the stream recovers{earlier})"
         )
         burst.logged, burst.pending, burst.last_s = True, 0, now_s
+        self._logged_s[key] = now_s
 
     def recovered(self) -> None:
         now_s: float | None = None
