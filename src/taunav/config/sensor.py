@@ -14,7 +14,8 @@ blur) -> sensor (exposure gain, noise) -> gamma encoding and quantisation to uin
 ``sensor.gyro_noise_radps`` and ``sensor.gyro_bias_radps`` are the robot's gyro (the yaw rate
 that ``perception.derotation = imu`` removes from the flow): a MEMS gyro of the class a
 Jackal carries, the same in every profile, since the profiles describe the camera (numbers and
-reasons: :data:`JACKAL_GYRO_NOISE_RADPS`, :data:`JACKAL_GYRO_BIAS_RADPS`, docs/sensor.md).
+reasons: :data:`JACKAL_GYRO_NOISE_RADPS`, :data:`JACKAL_GYRO_BIAS_RADPS`, docs/perception.md
+"Derotation").
 
 ``sensor.faults`` lists camera faults in time (:class:`SensorFault`, DESIGN.md section 9):
 blackout, freeze, exposure_step, occlude_left, occlude_right and drop_burst, each from ``at_s``
