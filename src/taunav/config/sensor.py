@@ -226,8 +226,9 @@ def check_faults(faults: object) -> tuple[SensorFault, ...]:
 class SensorEffects:
     """The resolved sensor numbers the simulator applies (:meth:`SensorConfig.resolve`).
 
-    The defaults switch every effect on the frames off (the gyro is a Jackal's). Gains and noise act on the renderer's gray levels as
-    they are; ``gamma`` > 1 treats them as linear light and encodes the result last.
+    The defaults switch every effect on the frames off (the gyro is a Jackal's). Gains and noise
+    act on the renderer's gray levels as they are; ``gamma`` > 1 treats them as linear light and
+    encodes the result last.
 
     Attributes:
         noise_std_gray: Standard deviation of additive Gaussian pixel noise, gray levels (0-255,
