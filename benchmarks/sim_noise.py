@@ -104,8 +104,13 @@ def main() -> int:
     parser.add_argument("--width", type=int, default=752)
     parser.add_argument("--height", type=int, default=480)
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--sensor", action="append", default=[], metavar="FIELD=VALUE",
-                        help="a sensor field overriding the profiles' (e.g. gain_jitter=0)")
+    parser.add_argument(
+        "--sensor",
+        action="append",
+        default=[],
+        metavar="FIELD=VALUE",
+        help="a sensor field overriding the profiles' (e.g. gain_jitter=0)",
+    )
     args = parser.parse_args()
     machine.one_core()
     profiles = [SensorProfile(p) for p in (args.profile or ["ideal", "indoor"])]

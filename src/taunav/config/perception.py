@@ -337,7 +337,8 @@ class LayoutPreset(Enum):
     reference's outer regions keep the floor out and refine the five-region split). Their names,
     left to right: far_left, mid_left, left, centre_left, centre_right, right, mid_right,
     far_right; :meth:`RegionTaus.to_roi_taus` maps them onto the controller's five regions
-    (``EIGHT_AS_FIVE``: outer = far + mid columns, centre = the two centre columns). STRIPS: five full-height strips of W/5, named as the five regions.
+    (``EIGHT_AS_FIVE``: outer = far + mid columns, centre = the two centre columns).
+    STRIPS: five full-height strips of W/5, named as the five regions.
     """
 
     REFERENCE = "reference"
