@@ -456,11 +456,20 @@ class FeatureTracker:
         height, width = shape[:2]
         cols = np.clip((p0[:, 0] * _CELL_GRID[0] / width).astype(np.intp), 0, _CELL_GRID[0] - 1)
         rows = np.clip((p0[:, 1] * _CELL_GRID[1] / height).astype(np.intp), 0, _CELL_GRID[1] - 1)
-        cell = np.where(ok, rows * _CELL_GRID[0] + cols, -1)
-        for index in np.unique(cell[cell >= 0]):
-            members = cell == index
-            if np.count_nonzero(members) >= _MIN_CELL_FEATURES:
-                keep[members] = np.median(ratio[members]) >= significance * 2.0 / 3.0
+        # Each cell's median ratio at once: the good features sorted by cell, then by ratio.
+        index = np.flatnonzero(ok)
+        cell = (rows * _CELL_GRID[0] + cols)[index]
+        order = np.lexsort((ratio[index], cell))
+        cell, sorted_ratio = cell[order], ratio[index][order]
+        starts = np.flatnonzero(np.r_[True, cell[1:] != cell[:-1]])
+        counts = np.diff(np.r_[starts, cell.size])
+        median = 0.5 * (
+            sorted_ratio[starts + (counts - 1) // 2] + sorted_ratio[starts + counts // 2]
+        )
+        group = np.repeat(np.arange(starts.size), counts)
+        whole = counts[group] >= _MIN_CELL_FEATURES
+        passes = median[group] >= significance * 2.0 / 3.0
+        keep[index[order]] = np.where(whole, passes, sorted_ratio >= significance)
         return np.asarray(keep)
 
     def _detect_strips(self, gray: GrayImage, tracks: Points | None) -> Points:

@@ -43,7 +43,6 @@ NOISE_FLOW_STD: Final = 4.0e-3
 
 #: Sample pixels along each image axis of the noise estimate (64 x 64 = 4,096 samples).
 _GRID: Final = 64
-_MASK: Final = np.array([[1, -2, 1], [-2, 4, -2], [1, -2, 1]], dtype=np.int32)
 #: sigma = median |I * N| / (6 * 0.6745) for Gaussian noise.
 _MEDIAN_TO_SIGMA: Final = 1.0 / (6.0 * 0.6744897501960817)
 
@@ -68,11 +67,16 @@ def estimate_noise_std(gray: npt.NDArray[np.uint8]) -> float:
         return 0.0
     rows = _grid(height, _GRID)
     cols = _grid(width, _GRID)
-    response = np.zeros((rows.size, cols.size), dtype=np.int32)
-    for dy in (-1, 0, 1):
-        for dx in (-1, 0, 1):
-            patch = gray[np.ix_(rows + dy, cols + dx)].astype(np.int32)
-            response += int(_MASK[dy + 1, dx + 1]) * patch
+    # The 3x3 neighbourhoods of the samples in one gather, (3, rows, 3, cols) with the row
+    # offsets -1, 0, +1 first; int16 holds |I * N| <= 16 x 255.
+    block = gray[np.concatenate((rows - 1, rows, rows + 1))]
+    near = block[:, np.concatenate((cols - 1, cols, cols + 1))].astype(np.int16)
+    up, mid, down = near.reshape(3, rows.size, 3, cols.size)
+    response = (
+        4 * mid[:, 1]
+        - 2 * (mid[:, 0] + mid[:, 2] + up[:, 1] + down[:, 1])
+        + (up[:, 0] + up[:, 2] + down[:, 0] + down[:, 2])
+    )
     sigma = float(np.median(np.abs(response))) * _MEDIAN_TO_SIGMA
     return sigma if math.isfinite(sigma) else 0.0
 
