@@ -6,6 +6,7 @@ without valid perception) are in the docstring of :mod:`taunav.ros.nodes`.
 
 from __future__ import annotations
 
+import abc
 import logging
 import math
 import re
@@ -259,7 +260,7 @@ class _Intrinsics:
         return camera.principal_point_px(width=width, height=height)
 
 
-class _CameraInput:
+class _CameraInput(abc.ABC):
     """The camera-intrinsics inputs of a tau-computing core (TauCore, CombinedCore).
 
     The core keeps an :class:`_Intrinsics` (what was received, logged once) in
@@ -270,8 +271,9 @@ class _CameraInput:
     _intrinsics: _Intrinsics
     _problems: _Problems
 
+    @abc.abstractmethod
     def _tau_stage(self) -> TauStage:
-        raise NotImplementedError
+        """The TauStage this core feeds (its intrinsics are the ones tau is measured with)."""
 
     @property
     def intrinsics(self) -> CameraIntrinsics | None:
