@@ -30,16 +30,20 @@ def names(node: str) -> set[str]:
 
 def test_every_node_has_its_sections() -> None:
     assert set(NODE_PARAMETERS) == set(NODE_NAMES)
-    assert names("optical_flow") == set(config_keys(RunConfig().perception, prefix="perception."))
-    assert {"tau.trim_fraction", "tau.min_count", "layout", "node.undistort"} <= names(
-        "tau_computation"
-    )
+    # Derotation is the Tau stage's: the tau node's key, not the flow node's.
+    perception = set(config_keys(RunConfig().perception, prefix="perception."))
+    assert names("optical_flow") == perception - {"perception.derotation"}
+    tau = names("tau_computation")
+    assert {"tau.trim_fraction", "tau.min_count", "layout", "node.undistort"} <= tau
+    assert {"perception.derotation", "node.yaw_rate_max_age_s"} <= tau
+    assert not any(n.startswith("perception.") for n in tau - {"perception.derotation"})
     controller = names("controller")
     assert {"spa.alpha_s", "spa.beta_s", "spa.enabled", "robot.speed_mps"} <= controller
     assert {"layout", "tau.min_count", "tau.trim_fraction"} <= controller
     assert not any(n.startswith(("perception.", "node.")) for n in controller)
     combined = names("combined")
-    assert names("optical_flow") <= combined
+    assert names("optical_flow") | {"perception.derotation"} <= combined
+    assert "node.yaw_rate_max_age_s" in combined
     assert {"spa.alpha_s", "tau.min_count", "robot.speed_mps", "node.undistort"} <= combined
     # The keys of DESIGN.md section 7 that a node uses are parameters of it.
     assert not any(n.startswith(("camera.", "sim.")) for n in combined)

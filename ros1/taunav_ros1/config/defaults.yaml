@@ -5,7 +5,6 @@
 # Generated from the code: python -m taunav.ros.ros1.nodes --defaults (a test checks they agree).
 taunav_flow:
   perception:
-    derotation: none  # NONE (default) or IMU: remove the rotational flow predicted from the measured yaw rate and the camera intrinsics from each feature's flow before tau (Derotation; the Tau stage applies it, the tracker ignores it).
     detector: orb  # ORB (default, thesis), FAST or SHI_TOMASI.
     exposure_compensation: true  # TRACKED: before LK, scale each frame to the previous frame's mean gray level, so that an auto-exposure change between the two (a global gain) is not read as motion. LK assumes constant brightness; an 8 % gain step biases the flow of every edge.
     fast_threshold: 20  # FAST (and ORB's internal FAST) intensity threshold, 1-254.
@@ -33,8 +32,12 @@ taunav_tau:
   layout: reference  # Region layout preset.
   node:
     undistort: false  # Undistort feature positions with the camera's distortion coefficients (CameraInfo d or the calibration YAML) before tau (tau_computation, combined).
+    yaw_rate_max_age_s: 0.2  # With perception.derotation = imu, the oldest yaw-rate sample a frame may use, seconds after the sample's stamp, > 0: a frame whose interval holds no sample takes the latest one (an odometry slower than the camera) if it is at most this old; otherwise, or before any, the frame is used without derotation and the node warns (tau_computation, combined).
+  perception:
+    derotation: none  # NONE (default) or IMU: remove the rotational flow predicted from the measured yaw rate and the camera intrinsics from each feature's flow before tau (Derotation; the Tau stage applies it, the tracker ignores it).
   ros:
     use_camera_info: true  # Take the principal point from sensor_msgs/CameraInfo when published.
+    yaw_rate_source: imu  # With perception.derotation = imu, where the yaw rate comes from: imu (sensor_msgs/Imu angular_velocity.z on /imu/data, mounted z up) or odom (nav_msgs/Odometry twist.twist.angular.z on /odom); topics remappable. Subscribed only while derotation is imu. Read at start.
   tau:
     early_trim_fraction: 0.3  # Trim fraction of the early samples, in [0, 0.5).
     early_window_s: 0.0  # Samples whose frame stamp lies less than this after the first frame of the window are trimmed with early_trim_fraction instead (thesis 5.2: taus at the start of the sense phase still carry rotation). 0 disables it. >= 0.
@@ -133,6 +136,7 @@ taunav_combined:
   layout: reference  # Region layout preset.
   node:
     undistort: false  # Undistort feature positions with the camera's distortion coefficients (CameraInfo d or the calibration YAML) before tau (tau_computation, combined).
+    yaw_rate_max_age_s: 0.2  # With perception.derotation = imu, the oldest yaw-rate sample a frame may use, seconds after the sample's stamp, > 0: a frame whose interval holds no sample takes the latest one (an odometry slower than the camera) if it is at most this old; otherwise, or before any, the frame is used without derotation and the node warns (tau_computation, combined).
   obstacle:
     default_side: left  # Side to offset to when the side taus do not tell which has more room.
     emergency_centre_tau_s: 0.6  # Obstacle with a centre tau at or below this: stop, and the recovery takes over (recovery.*; latched until reset when it is off); the robot never creeps towards a surface this close, seconds, >= 0.
@@ -196,6 +200,7 @@ taunav_combined:
     publish_taus: false  # Combined node: also publish the per-frame TauValues.
     tick_hz: 10.0  # Rate of the safety timer of the controller and combined nodes (it stops the robot when perception stops arriving), Hz, in [1, 1000].
     use_camera_info: true  # Take the principal point from sensor_msgs/CameraInfo when published.
+    yaw_rate_source: imu  # With perception.derotation = imu, where the yaw rate comes from: imu (sensor_msgs/Imu angular_velocity.z on /imu/data, mounted z up) or odom (nav_msgs/Odometry twist.twist.angular.z on /odom); topics remappable. Subscribed only while derotation is imu. Read at start.
   safety:
     clock_reset_s: 1.0  # A stamp this many seconds or more before the previous one is a clock restart (replay loop, simulator reset): the controller resets and starts over. Smaller backward steps and repeated stamps are ignored. Seconds, > 0.
     lost_timeout_s: 1.5  # Seconds since the last perceive step that saw a usable scene (not lost) after which, once a later perceive step has failed (or, in continuous mode, a frame came without flow), the command is zero speed and the recovery takes over (recovery.*), > 0. Perception that keeps succeeding never stops the robot, however long a cycle is.

@@ -7,7 +7,6 @@
 /**/optical_flow:
   ros__parameters:
     perception:
-      derotation: none
       detector: orb
       exposure_compensation: true
       fast_threshold: 20
@@ -31,6 +30,8 @@
       image_transport: raw
 /**/tau_computation:
   ros__parameters:
+    perception:
+      derotation: none
     tau:
       early_trim_fraction: 0.3
       early_window_s: 0.0
@@ -40,8 +41,10 @@
     layout: reference
     node:
       undistort: false
+      yaw_rate_max_age_s: 0.2
     ros:
       use_camera_info: true
+      yaw_rate_source: imu
 /**/controller:
   ros__parameters:
     spa:
@@ -150,6 +153,7 @@
     layout: reference
     node:
       undistort: false
+      yaw_rate_max_age_s: 0.2
     spa:
       alpha_s: 0.4
       beta_s: 0.25
@@ -222,6 +226,7 @@
       publish_taus: false
       publish_debug_image: false
       cmd_vel_stamped: false
+      yaw_rate_source: imu
 /**/sim:
   ros__parameters:
     world: corridor

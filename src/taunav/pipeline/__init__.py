@@ -9,7 +9,7 @@ one pooling rule and one principal-point default hold everywhere (:mod:`taunav.p
 
 from __future__ import annotations
 
-from taunav.pipeline.pipeline import Pipeline, PipelineStep
+from taunav.pipeline.pipeline import Pipeline, PipelineStep, YawRateIntegral
 from taunav.pipeline.stages import (
     ControlStage,
     FlowStage,
@@ -27,5 +27,6 @@ __all__ = [
     "PipelineStep",
     "TauStage",
     "TauStageOutput",
+    "YawRateIntegral",
     "flow_at_wire_precision",
 ]

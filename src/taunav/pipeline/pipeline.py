@@ -38,7 +38,7 @@ if TYPE_CHECKING:
 
     from taunav.perception.intrinsics import CameraIntrinsics
 
-__all__ = ["Pipeline", "PipelineStep"]
+__all__ = ["Pipeline", "PipelineStep", "YawRateIntegral"]
 
 
 @dataclass(frozen=True)
@@ -86,7 +86,7 @@ class Pipeline:
             derotation=cfg.perception.derotation,
         )
         self._tau.set_intrinsics(intrinsics)
-        self._gyro = _YawIntegral()
+        self._gyro = YawRateIntegral()
         self._control = ControlStage(
             layout=layout, tau=cfg.tau, controller=cfg.controller, speed_mps=cfg.speed_mps
         )
@@ -124,7 +124,7 @@ class Pipeline:
         """Start over: tracks, cycle and the yaw-rate integral."""
         self._flow.reset()
         self._control.reset()
-        self._gyro = _YawIntegral()
+        self._gyro = YawRateIntegral()
 
     def reset_tracks(self) -> None:
         """Forget the previous frame only, where tracks cannot be followed.
@@ -195,8 +195,13 @@ class Pipeline:
         return PipelineStep(flow, taus, self.act(taus, stamp_s))
 
 
-class _YawIntegral:
-    """The rotation since the last frame, from per-step mean yaw rates (module docstring)."""
+class YawRateIntegral:
+    """The rotation since the last frame, from per-step mean yaw rates (module docstring).
+
+    The one accumulator of yaw-rate readings between frames: the pipeline feeds it one reading
+    per step; the ROS nodes feed it every IMU or odometry sample as it arrives (each the mean
+    rate since the sample before), then take :meth:`frame` at each frame.
+    """
 
     def __init__(self) -> None:
         self._stamp_s: float | None = None  # of the latest step

@@ -48,6 +48,7 @@ __all__ = [
     "ImageTransport",
     "SimOnDone",
     "SimOptions",
+    "YawRateSource",
     "adapter_option_specs",
     "apply_adapter_options",
     "apply_options",
@@ -71,6 +72,13 @@ class ImageTransport(Enum):
     COMPRESSED = "compressed"  # sensor_msgs/CompressedImage on <image topic>/compressed
 
 
+class YawRateSource(Enum):
+    """Where the tau-computing nodes read the yaw rate that ``perception.derotation = imu`` uses."""
+
+    IMU = "imu"  # sensor_msgs/Imu angular_velocity.z on the imu topic (/imu/data)
+    ODOM = "odom"  # nav_msgs/Odometry twist.twist.angular.z on the odom topic (/odom)
+
+
 @dataclass(frozen=True)
 class AdapterOptions:
     """Options of the perception nodes' adapters (parameters ``ros.<name>``; ROS 1 ``~ros/<name>``).
@@ -87,6 +95,10 @@ class AdapterOptions:
         cmd_vel_stamped: Publish geometry_msgs/TwistStamped instead of Twist (stamped with the
             node's clock, frame base_link), as Clearpath's ROS 2 Jazzy robots take on cmd_vel.
             Read at start.
+        yaw_rate_source: With perception.derotation = imu, where the yaw rate comes from: imu
+            (sensor_msgs/Imu angular_velocity.z on /imu/data, mounted z up) or odom
+            (nav_msgs/Odometry twist.twist.angular.z on /odom); topics remappable. Subscribed
+            only while derotation is imu. Read at start.
     """
 
     tick_hz: float = 10.0
@@ -96,6 +108,7 @@ class AdapterOptions:
     publish_taus: bool = False
     publish_debug_image: bool = False
     cmd_vel_stamped: bool = False
+    yaw_rate_source: YawRateSource = YawRateSource.IMU
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.tick_hz) and 1.0 <= self.tick_hz <= 1000.0):
@@ -108,10 +121,14 @@ class AdapterOptions:
         if not isinstance(transport, ImageTransport):
             msg = f"image_transport: expected raw or compressed, got {self.image_transport!r}"
             raise ConfigError(msg)
+        source: object = self.yaw_rate_source
+        if not isinstance(source, YawRateSource):
+            msg = f"yaw_rate_source: expected imu or odom, got {self.yaw_rate_source!r}"
+            raise ConfigError(msg)
 
 
 #: Adapter options read only when a node starts (a change at run time is refused).
-START_ONLY: Final = ("image_transport", "cmd_vel_stamped")
+START_ONLY: Final = ("image_transport", "cmd_vel_stamped", "yaw_rate_source")
 
 #: Every adapter option by name (bare: each adapter spells it its way).
 ADAPTER_OPTIONS: Final = MappingProxyType({s.name: s for s in option_table(AdapterOptions)})
@@ -121,7 +138,7 @@ ADAPTER_OPTIONS: Final = MappingProxyType({s.name: s for s in option_table(Adapt
 NODE_OPTIONS: Final = MappingProxyType(
     {
         "optical_flow": ("image_transport",),
-        "tau_computation": ("use_camera_info",),
+        "tau_computation": ("use_camera_info", "yaw_rate_source"),
         "controller": ("tick_hz", "cmd_vel_stamped"),
         "combined": tuple(f.name for f in fields(AdapterOptions)),
     }

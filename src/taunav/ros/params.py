@@ -18,6 +18,7 @@ from __future__ import annotations
 import dataclasses
 import enum
 import inspect
+import math
 import re
 import types
 import typing
@@ -51,15 +52,30 @@ class NodeOptions:
     Attributes:
         undistort: Undistort feature positions with the camera's distortion coefficients
             (CameraInfo ``d`` or the calibration YAML) before tau (tau_computation, combined).
+        yaw_rate_max_age_s: With perception.derotation = imu, the oldest yaw-rate sample a
+            frame may use, seconds after the sample's stamp, > 0: a frame whose interval holds
+            no sample takes the latest one (an odometry slower than the camera) if it is at
+            most this old; otherwise, or before any, the frame is used without derotation
+            and the node warns (tau_computation, combined).
     """
 
     undistort: bool = False
+    yaw_rate_max_age_s: float = 0.2
 
     def __post_init__(self) -> None:
         undistort: object = self.undistort
         if not isinstance(undistort, bool):
             msg = f"NodeOptions.undistort: expected true or false, got {self.undistort!r}"
             raise ConfigError(msg)
+        age: object = self.yaw_rate_max_age_s
+        number = float(age) if isinstance(age, int | float) and not isinstance(age, bool) else 0.0
+        if not (math.isfinite(number) and number > 0.0):
+            msg = (
+                "NodeOptions.yaw_rate_max_age_s: expected a finite number of seconds > 0, "
+                f"got {self.yaw_rate_max_age_s!r}"
+            )
+            raise ConfigError(msg)
+        object.__setattr__(self, "yaw_rate_max_age_s", number)
 
 
 class ParamType(enum.Enum):
@@ -111,14 +127,18 @@ class ParamSpec:
 NODE_NAMES: Final = ("optical_flow", "tau_computation", "controller", "combined")
 
 _PERCEPTION: Final = ("perception",)
-_TAU: Final = ("tau", "layout", "node.undistort")
+_TAU: Final = ("tau", "layout", "node.undistort", "node.yaw_rate_max_age_s")
 _CONTROL: Final = ("spa", "laws", "scene", "safety", "obstacle", "recovery", "robot.speed_mps")
+
+# Leaf keys of those sections a node leaves out (it has no use for them).
+_NODE_EXCLUDED: Final = MappingProxyType({"optical_flow": ("perception.derotation",)})
 
 # Configuration keys (sections or leaves) each node exposes.
 _NODE_KEYS: Final = MappingProxyType(
     {
         "optical_flow": _PERCEPTION,
-        "tau_computation": _TAU,
+        # Derotation happens in the Tau stage: the tau node's key, not the flow node's.
+        "tau_computation": ("perception.derotation", *_TAU),
         # The controller pools the Tau node's samples: it needs the same tau.* and layout.
         "controller": (*_CONTROL, "tau", "layout"),
         "combined": (*_PERCEPTION, *_TAU, *_CONTROL),
@@ -238,7 +258,8 @@ def _build_parameters() -> Mapping[str, tuple[ParamSpec, ...]]:
     root = _Root()
     table = {}
     for node, keys in _NODE_KEYS.items():
-        names = [name for key in keys for name in _expand(root, key)]
+        skip = set(_NODE_EXCLUDED.get(node, ()))
+        names = [name for key in keys for name in _expand(root, key) if name not in skip]
         table[node] = tuple(_spec(root, name) for name in names)
     return MappingProxyType(table)
 

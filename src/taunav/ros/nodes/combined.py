@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING, Final
 import cv2
 
 from taunav.config import RunConfig
+from taunav.config.perception import Derotation
 from taunav.control.spa import Phase
 from taunav.errors import InputError, TaunavError
 from taunav.perception.draw import annotate_frame
@@ -22,6 +23,7 @@ from taunav.ros.convert import (
     flow_to_wire,
 )
 from taunav.ros.nodes.common import (
+    YawRateStatus,
     _CameraInput,
     _check_type,
     _decode,
@@ -36,6 +38,8 @@ from taunav.ros.nodes.common import (
     _taus_message,
     _tick,
     _Watchdog,
+    _YawRateInput,
+    _YawRates,
 )
 from taunav.ros.params import NodeOptions
 
@@ -66,6 +70,11 @@ class CombinedOutput:
         phase: ``sense``, ``act`` or ``continuous``.
         accepted: False when the image was ignored (undecodable, stamp out of order); the
             command is then the one in force.
+        yaw_rate: Where the frame's yaw rate came from (``YawRateStatus.value``: off,
+            measured, held, missing, stale); missing and stale frames are not derotated.
+        derotation: What the Tau stage did about the rotation
+            (``DerotationStatus.value``: off, applied, no_yaw_rate, no_intrinsics), or None
+            without flow.
     """
 
     twist: TwistData
@@ -74,15 +83,23 @@ class CombinedOutput:
     mode: str
     phase: str
     accepted: bool = True
+    yaw_rate: str = YawRateStatus.OFF.value
+    derotation: str | None = None
 
 
-class CombinedCore(_CameraInput):
+class CombinedCore(_CameraInput, _YawRateInput):
     """Image in, command out, in one process (the three nodes without the middleware between).
 
     The pipeline (:class:`taunav.pipeline.Pipeline`) that ``taunav run`` drives, behind stamp
     checks, decoding and the perception watchdog. Tau is measured from the camera's principal
     point: the intrinsics when known (:meth:`set_intrinsics`), else ``camera.principal_x_px`` /
     ``principal_y_px`` when set, else the image centre ``((W - 1) / 2, (H - 1) / 2)``.
+
+    With ``perception.derotation = imu`` the adapter feeds the IMU's or odometry's yaw rate
+    through :meth:`on_yaw_rate`, and each frame is derotated with the mean rate since the
+    previous frame; a frame without a usable rate (none yet, or older than
+    ``node.yaw_rate_max_age_s``) is used as measured, with a throttled warning and
+    ``CombinedOutput.yaw_rate`` saying so (:class:`~taunav.ros.nodes.common.YawRateStatus`).
 
     Args:
         run_config: Configuration; its ``perception``, ``tau``, ``layout``, controller sections
@@ -108,6 +125,7 @@ class CombinedCore(_CameraInput):
         self._log = log
         self._problems = _Problems(log)
         self._intrinsics = _Intrinsics(log, owner=self.node_name)
+        self._yaw = _YawRates(self._problems, owner=self.node_name)
         self._guard = _StampGuard()
         self._watchdog = _Watchdog(log, "combined")
         self._options = NodeOptions(undistort=undistort)
@@ -164,7 +182,8 @@ class CombinedCore(_CameraInput):
 
         Any change starts the pipeline over: new tracks and a fresh sense phase.
         """
-        if run_config == self._run and options == self._options:
+        if run_config == self._run and options.undistort == self._options.undistort:
+            self._options = options  # node.yaw_rate_max_age_s: read at each frame
             return
         pipeline = Pipeline(run_config.pipeline(undistort=options.undistort))
         pipeline.tau_stage.set_intrinsics(self._intrinsics.camera)
@@ -176,6 +195,7 @@ class CombinedCore(_CameraInput):
         """Start over: tracks, cycle and stamps."""
         self._pipeline.reset()
         self._guard.reset()
+        self._yaw.reset()
         self._size = None
         self._output = None
 
@@ -208,6 +228,7 @@ class CombinedCore(_CameraInput):
             text = f"combined: the clock jumped back to {msg.stamp_s:.3f} s: starting over"
             self._problems.report(_Problem.RESTART, text)
             self._pipeline.reset()
+            self._yaw.reset()  # samples of the old clock would pass as recent
         elif _resumed_after_gap(self._problems, "combined", self._guard, msg.stamp_s,
                                 self._run.safety.lost_timeout_s):  # fmt: skip
             self._pipeline.reset_tracks()
@@ -222,8 +243,12 @@ class CombinedCore(_CameraInput):
         self._guard.accept(msg.stamp_s)
         height, width = frame.shape
         self.principal_point_px(width=width, height=height)
+        yaw_rate, yaw_status = None, YawRateStatus.OFF
+        if self._run.perception.derotation is Derotation.IMU:
+            max_age_s = self._options.yaw_rate_max_age_s
+            yaw_rate, yaw_status = self._yaw.frame(msg.stamp_s, max_age_s=max_age_s)
         try:
-            _, out = self._pipeline.sense(frame, msg.stamp_s)
+            _, out = self._pipeline.sense(frame, msg.stamp_s, yaw_rate_radps=yaw_rate)
         except (TaunavError, cv2.error) as exc:
             self._problems.report(_Problem.IMAGE, f"combined: image dropped: {exc}")
             self._pipeline.reset_tracks()
@@ -246,6 +271,8 @@ class CombinedCore(_CameraInput):
             ),
             mode=self._output.mode.value,
             phase=self._output.phase.value,
+            yaw_rate=yaw_status.value,
+            derotation=None if out is None else out.derotation.value,
         )  # fmt: skip
 
     def on_tick(self, now_s: float) -> TwistData | None:

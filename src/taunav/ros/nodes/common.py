@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING, Any, Final, Protocol, TypeAlias
 from taunav.config import RunConfig
 from taunav.errors import ConfigError, InputError
 from taunav.perception.intrinsics import CameraIntrinsics, intrinsics_from_camera_info
+from taunav.pipeline import YawRateIntegral
 from taunav.ros.convert import (
     CompressedImageData,
     ImageData,
@@ -39,7 +40,7 @@ if TYPE_CHECKING:
     #: What the cores log problems through (an adapter's logger's warn).
     LogFn: TypeAlias = Callable[[str], None]
 
-__all__: list[str] = []
+__all__ = ["YawRateStatus"]
 
 
 def _default_log(text: str) -> None:
@@ -58,6 +59,7 @@ class _Problem(StrEnum):
     SAMPLES = "samples"  # TauValues without usable per-feature samples
     CAMERA_INFO = "camera_info"  # an unusable CameraInfo
     CLOCK = "clock"  # a timer tick at a time that is not finite
+    YAW_RATE = "yaw_rate"  # derotation without a usable yaw rate (none, stale, unreadable)
 
 
 #: At most one new line per kind of problem in this many seconds (of the wall clock: the
@@ -258,6 +260,132 @@ class _Intrinsics:
                 f"{camera.width}x{camera.height}: principal point scaled to ({cx:.2f}, {cy:.2f}) px"
             )
         return camera.principal_point_px(width=width, height=height)
+
+
+class YawRateStatus(Enum):
+    """Where the yaw rate a frame was derotated with came from (``perception.derotation=imu``)."""
+
+    #: Derotation is off: no yaw rate is read.
+    OFF = "off"
+    #: The mean of the samples that arrived since the previous frame.
+    MEASURED = "measured"
+    #: No sample since the previous frame; the latest, at most ``node.yaw_rate_max_age_s`` old.
+    HELD = "held"
+    #: No sample has arrived yet: the frame is used without derotation.
+    MISSING = "missing"
+    #: The latest sample is older than ``node.yaw_rate_max_age_s``: used without derotation.
+    STALE = "stale"
+
+
+class _YawRates:
+    """Yaw-rate samples (IMU or odometry) between frames -> each frame's mean rate.
+
+    The samples go into the pipeline's accumulator (:class:`~taunav.pipeline.YawRateIntegral`,
+    each sample the mean rate since the one before); at a frame, the mean since the previous
+    frame is used if its latest sample is at most ``max_age_s`` older than the frame, else the
+    latest sample alone if it is that recent (a source slower than the camera); otherwise the
+    frame has no yaw rate and a throttled warning says why.
+    """
+
+    def __init__(self, problems: _Problems, *, owner: str) -> None:
+        self._problems = problems
+        self._owner = owner
+        self.source = "the yaw-rate topic"  # for the warnings; the adapter names its topic
+        self._integral = YawRateIntegral()
+        self._guard = _StampGuard()
+        self._latest: tuple[float, float] | None = None  # (stamp_s, yaw_rate_radps)
+        self.counts = {status.value: 0 for status in YawRateStatus}
+
+    def reset(self) -> None:
+        """Forget every sample (the clock restarted)."""
+        self._integral = YawRateIntegral()
+        self._guard.reset()
+        self._latest = None
+
+    def add(self, stamp_s: float, yaw_rate_radps: float, *, clock_reset_s: float) -> bool:
+        what = f"{self._owner}: yaw-rate sample from {self.source}"
+        try:
+            stamp, rate = float(stamp_s), float(yaw_rate_radps)
+        except (TypeError, ValueError):
+            stamp = rate = math.nan
+        if isinstance(yaw_rate_radps, bool) or not math.isfinite(rate):
+            self._problems.report(
+                _Problem.YAW_RATE, f"{what}: {yaw_rate_radps!r} rad/s is not finite: ignored"
+            )
+            return False
+        verdict = self._guard.check(stamp, clock_reset_s=clock_reset_s)
+        if verdict in (_Stamp.INVALID, _Stamp.STALE):
+            _stamp_problem(self._problems, what, verdict, stamp, self._guard.last_s)
+            return False
+        if verdict is _Stamp.RESTART:
+            self.reset()
+        self._guard.accept(stamp)
+        self._integral.add(stamp, rate)
+        self._latest = (stamp, rate)
+        return True
+
+    def frame(self, stamp_s: float, *, max_age_s: float) -> tuple[float | None, YawRateStatus]:
+        mean = self._integral.frame(stamp_s)
+        latest = self._latest
+        if latest is None:
+            status = YawRateStatus.MISSING
+            text = f"no yaw-rate sample has arrived on {self.source}"
+        elif stamp_s - latest[0] > max_age_s:
+            status = YawRateStatus.STALE
+            text = (
+                f"the latest yaw-rate sample on {self.source} is {stamp_s - latest[0]:.3f} s "
+                f"older than the frame (> node.yaw_rate_max_age_s = {max_age_s:g} s)"
+            )
+        elif mean is not None:
+            status, text = YawRateStatus.MEASURED, ""
+        else:
+            status, text, mean = YawRateStatus.HELD, "", latest[1]
+        self.counts[status.value] += 1
+        if text:
+            self._problems.report(
+                _Problem.YAW_RATE,
+                f"{self._owner}: perception.derotation=imu but {text}: the frame is used "
+                "without derotation",
+            )
+            return None, status
+        return mean, status
+
+
+class _YawRateInput:
+    """The yaw-rate input of a tau-computing core (TauCore, CombinedCore; module docstring).
+
+    The core keeps a :class:`_YawRates` in ``_yaw`` and its configuration in ``_run`` (the
+    clock-reset bound ``safety.clock_reset_s``).
+    """
+
+    _yaw: _YawRates
+    _run: RunConfig
+
+    @property
+    def yaw_rate_source(self) -> str:
+        """What the warnings call the yaw-rate source (the adapter sets its topic)."""
+        return self._yaw.source
+
+    @yaw_rate_source.setter
+    def yaw_rate_source(self, text: str) -> None:
+        self._yaw.source = str(text)
+
+    @property
+    def yaw_rate_stats(self) -> dict[str, int]:
+        """Frames by :class:`YawRateStatus` value since construction (a copy)."""
+        return dict(self._yaw.counts)
+
+    def on_yaw_rate(self, stamp_s: float, yaw_rate_radps: float) -> bool:
+        """Take one yaw-rate sample (IMU or odometry), the mean rate since the one before.
+
+        Args:
+            stamp_s: The sample's stamp, seconds (the clock of the frames).
+            yaw_rate_radps: Yaw rate, rad/s, counter-clockwise from above positive.
+
+        Returns:
+            False for a sample that was ignored (not finite, stamp out of order; logged).
+        """
+        return self._yaw.add(stamp_s, yaw_rate_radps, clock_reset_s=self._run.safety.clock_reset_s)
 
 
 class _CameraInput(abc.ABC):

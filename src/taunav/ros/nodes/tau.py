@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Final
 
+from taunav.config.perception import Derotation, TrackerConfig
 from taunav.errors import TaunavError
 from taunav.perception.roi import LayoutPreset, RoiLayout, TauFilterConfig
 from taunav.perception.tau import check_principal_point
@@ -21,6 +22,8 @@ from taunav.ros.nodes.common import (
     _stamp_problem,
     _StampGuard,
     _taus_message,
+    _YawRateInput,
+    _YawRates,
 )
 from taunav.ros.params import NodeOptions
 
@@ -32,13 +35,19 @@ if TYPE_CHECKING:
 __all__ = ["TauCore"]
 
 
-class TauCore(_CameraInput):
+class TauCore(_CameraInput, _YawRateInput):
     """The Tau Computation node (thesis 5.2): OpticalFlow in, TauValues (per frame) out.
 
     The pipeline's :class:`~taunav.pipeline.TauStage`: each TauValues holds the thesis's
     per-frame region taus and the frame's per-feature samples, which the Controller pools, and
     how many of the frame's features have no sample (``unmeasured``: still, or outside every
     region), so the Controller tells a still view from a blind camera.
+
+    With ``perception.derotation = imu`` the adapter feeds the IMU's or odometry's yaw rate
+    through :meth:`on_yaw_rate`; each OpticalFlow is derotated with the mean rate of the
+    samples since the previous one, and one without a usable rate (none yet, or older than
+    ``node.yaw_rate_max_age_s``) is used as measured, with a throttled warning
+    (:attr:`yaw_rate_stats`; the stage's :attr:`derotation_stats`).
 
     Args:
         layout: Regions; None = the reference rectangles (parameter ``layout``, a preset).
@@ -47,6 +56,8 @@ class TauCore(_CameraInput):
             ``((W - 1) / 2, (H - 1) / 2)``. Intrinsics (:meth:`set_intrinsics`) replace it.
         undistort: Undistort feature positions with the intrinsics' distortion before tau
             (parameter ``node.undistort``).
+        derotation: Remove the rotational flow of the measured yaw rate before tau
+            (parameter ``perception.derotation``).
         log: Where problems are reported.
 
     Raises:
@@ -63,6 +74,7 @@ class TauCore(_CameraInput):
         config: TauFilterConfig | None = None,
         principal_point_px: tuple[float, float] | None = None,
         undistort: bool = False,
+        derotation: Derotation = Derotation.NONE,
         log: LogFn = _default_log,
     ) -> None:
         tau_config = TauFilterConfig() if config is None else config
@@ -71,7 +83,11 @@ class TauCore(_CameraInput):
         _check_type("TauCore layout", chosen, RoiLayout)
         preset = _preset_of(chosen)
         self._custom_layout = None if preset is not None else chosen
-        self._run = _run_with(tau=tau_config, layout=preset or LayoutPreset.REFERENCE)
+        self._run = _run_with(
+            tau=tau_config,
+            layout=preset or LayoutPreset.REFERENCE,
+            perception=TrackerConfig(derotation=derotation),
+        )
         self._options = NodeOptions(undistort=undistort)
         self._fixed_point = (
             None
@@ -82,6 +98,7 @@ class TauCore(_CameraInput):
         self._log = log
         self._problems = _Problems(log)
         self._intrinsics = _Intrinsics(log, owner=self.node_name)
+        self._yaw = _YawRates(self._problems, owner=self.node_name)
         self._guard = _StampGuard()
 
     def _make_stage(self, layout: RoiLayout) -> TauStage:
@@ -90,6 +107,7 @@ class TauCore(_CameraInput):
             config=self._run.tau,
             principal_point_px=self._fixed_point,
             undistort=self._options.undistort,
+            derotation=self._run.perception.derotation,
         )
 
     @property
@@ -111,6 +129,11 @@ class TauCore(_CameraInput):
     def options(self) -> NodeOptions:
         """The node options."""
         return self._options
+
+    @property
+    def derotation_stats(self) -> dict[str, int]:
+        """Fields by DerotationStatus value since the last reconfiguration (the stage's)."""
+        return self._stage.derotation_stats
 
     def reconfigure(self, run_config: RunConfig, options: NodeOptions) -> None:
         """Use new parameters; a new ``layout`` preset replaces a custom layout."""
@@ -139,7 +162,11 @@ class TauCore(_CameraInput):
             return None
         self._guard.accept(field.stamp_s)
         self.principal_point_px(width=field.width_px, height=field.height_px)
-        out = self._stage.update(field)
+        yaw_rate = None
+        if self._run.perception.derotation is Derotation.IMU:
+            max_age_s = self._options.yaw_rate_max_age_s
+            yaw_rate, _ = self._yaw.frame(field.stamp_s, max_age_s=max_age_s)
+        out = self._stage.update(field, yaw_rate_radps=yaw_rate)
         self._problems.recovered()
         return _taus_message(out, height=msg.height, width=msg.width, frame_id=msg.frame_id)
 
