@@ -1,7 +1,8 @@
 """Middleware-neutral cores of the ROS nodes (thesis 4.2), and a combined node.
 
-The three nodes of the thesis (Optical Flow, Tau Computation, Controller) and a combined node
-(image in, command out, in one process).
+The three nodes of the thesis (Optical Flow, Tau Computation, Controller), a combined node
+(image in, command out, in one process), and the maps node (OpticalFlow in, a keypoint map and
+a flow histogram out as images: the thesis's extra nodes of section 4.2).
 
 Each core is a plain class: a message in (the dataclasses of :mod:`taunav.ros.convert`), the
 messages out, on the clock of the message stamps plus an explicit ``now_s`` for timers. It holds
@@ -34,7 +35,8 @@ has been lost for ``safety.lost_timeout_s``. (A stricter rule, "no region tau = 
 would never start: a robot at rest sees no flow.)
 
 The modules: :mod:`~taunav.ros.nodes.flow`, :mod:`~taunav.ros.nodes.tau`,
-:mod:`~taunav.ros.nodes.controller` and :mod:`~taunav.ros.nodes.combined` hold one core each;
+:mod:`~taunav.ros.nodes.controller`, :mod:`~taunav.ros.nodes.combined` and
+:mod:`~taunav.ros.nodes.maps` hold one core each;
 :mod:`~taunav.ros.nodes.common` what they share (problem logging, the stamp guard, the
 intrinsics, the perception watchdog and its timer); :mod:`~taunav.ros.nodes.topics` the default
 topics.
@@ -45,6 +47,7 @@ from __future__ import annotations
 from taunav.ros.nodes.combined import CombinedCore, CombinedOutput
 from taunav.ros.nodes.controller import ControllerCore
 from taunav.ros.nodes.flow import OpticalFlowCore
+from taunav.ros.nodes.maps import MapsCore, MapsImages, MapsOptions
 from taunav.ros.nodes.tau import TauCore
 from taunav.ros.nodes.topics import TOPICS
 
@@ -53,6 +56,9 @@ __all__ = [
     "CombinedCore",
     "CombinedOutput",
     "ControllerCore",
+    "MapsCore",
+    "MapsImages",
+    "MapsOptions",
     "OpticalFlowCore",
     "TauCore",
 ]
