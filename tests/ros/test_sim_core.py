@@ -66,7 +66,7 @@ def test_the_option_table_is_one_for_both_adapters() -> None:
     }  # fmt: skip
     assert SIM_OPTIONS["on_done"].choices == ("stop", "reset")
     assert all(spec.description for spec in SIM_OPTIONS.values())
-    assert set(SIM_TOPICS) == {"image", "camera_info", "cmd_vel", "clock", "odom", "episode"}
+    assert set(SIM_TOPICS) == {"image", "camera_info", "cmd_vel", "clock", "odom", "imu", "episode"}
 
 
 def test_options_refuse_bad_values_naming_the_parameter() -> None:
@@ -295,3 +295,29 @@ def test_the_loop_waits_for_its_peers_and_stops_when_asked() -> None:
     runner.join(timeout=5.0)
     assert not runner.is_alive()
     assert loop.status().frames == 0
+
+
+def test_the_imu_is_the_gyro_of_taunav_run_per_seed() -> None:
+    # A turn at 0.6 rad/s: each frame's Imu is the simulator's gyro reading of that frame (the
+    # mean yaw rate over the period, plus sensor.gyro_bias_radps and noise), the numbers
+    # make_from_config's environment gives for the same seed and commands.
+    turn = TwistData(linear_x=0.2, angular_z=0.6)
+    keys = {"sensor.gyro_noise_radps": 0.01, "sensor.gyro_bias_radps": 0.02}
+    frames = drive(core(seed=3, run=keys), frames=12, command=turn)
+    env = make_from_config("corridor", config(keys))
+    _, info = env.reset(seed=3)
+    expected = [info["gyro_yaw_rate_radps"]]
+    for _ in range(11):
+        _, _, _, info = env.step((0.2, 0.6))
+        expected.append(info["gyro_yaw_rate_radps"])
+    assert [f.imu.yaw_rate_radps for f in frames] == expected
+    assert [f.imu.stamp_s for f in frames] == [f.stamp_s for f in frames]
+    assert {f.imu.noise_radps for f in frames} == {0.01}
+    assert frames[0].imu.frame_id == "base_link"
+    # Turning: the readings are near 0.6 rad/s once the robot has reached the rate.
+    assert abs(np.mean(expected[6:]) - 0.62) < 0.05
+    again = drive(core(seed=3, run=keys), frames=12, command=turn)
+    assert [f.imu for f in again] == [f.imu for f in frames]  # same seed, same readings
+    other = drive(core(seed=4, run=keys), frames=12, command=turn)
+    assert [f.imu.yaw_rate_radps for f in other] != expected  # the noise is the seed's
+    assert SIM_TOPICS["imu"] == "/imu/data"

@@ -20,8 +20,10 @@ makes every decision of the ROS 1 and ROS 2 simulator nodes, on an explicit wall
 - what to publish per frame (:class:`SimFrame`): /clock, the image
   (:class:`~taunav.ros.convert.ImageData`, mono8), its camera info (the simulated camera's
   calibration: K, and plumb_bob ``d`` = (k1, k2, 0, 0, 0) from ``camera.k1``, ``camera.k2``, so
-  robot-side nodes undistort as they would a real camera's) and the ground-truth odometry, all
-  at the frame's simulated stamp.
+  robot-side nodes undistort as they would a real camera's), the robot's gyro
+  (:class:`ImuData`: the simulator's reading of the mean yaw rate over the frame period, with
+  ``sensor.gyro_bias_radps`` and ``sensor.gyro_noise_radps``, the same numbers per seed as
+  ``taunav run``'s) and the ground-truth odometry, all at the frame's simulated stamp.
 
 :class:`SimLoop` runs a core on the real clock with a condition variable (the adapters give it
 their publish function and their "peers connected" and "still running" checks), so the ROS 1
@@ -30,8 +32,9 @@ pace frames the same way.
 
 Topics (:data:`SIM_TOPICS`, besides the image, camera_info and cmd_vel topics of
 :data:`taunav.ros.core.TOPICS`): ``/clock``, ``/odom`` (nav_msgs/Odometry) and
-``/taunav/sim/episode`` (std_msgs/String, JSON of each finished episode, latched). ROS 1 uses
-them relative to the node's namespace (``odom``), except ``/clock``.
+``/imu/data`` (sensor_msgs/Imu, the gyro's yaw rate only) and ``/taunav/sim/episode``
+(std_msgs/String, JSON of each finished episode, latched). ROS 1 uses them relative to the
+node's namespace (``odom``, ``imu/data``), except ``/clock``.
 """
 
 from __future__ import annotations
@@ -64,6 +67,7 @@ __all__ = [
     "SIM_TOPICS",
     "CameraInfoData",
     "EpisodeSummary",
+    "ImuData",
     "OdometryData",
     "SimCore",
     "SimFrame",
@@ -78,7 +82,8 @@ SIM_TOPICS: Final = MappingProxyType(
         "camera_info": TOPICS["camera_info"],
         "cmd_vel": TOPICS["cmd_vel"],
         "clock": "/clock",
-        "odom": "/odom",
+        "odom": TOPICS["odom"],
+        "imu": TOPICS["imu"],
         "episode": "/taunav/sim/episode",
     }
 )
@@ -149,6 +154,27 @@ class OdometryData:
 
 
 @dataclass(frozen=True)
+class ImuData:
+    """A sensor_msgs/Imu of the robot's gyro: the yaw rate only (no orientation, no accelerations).
+
+    Attributes:
+        stamp_s: Header stamp, simulated seconds (the frame's: the reading is the mean yaw rate
+            over the frame period that ends there).
+        yaw_rate_radps: The gyro's reading (angular_velocity.z), rad/s, positive to the left:
+            the true mean rate plus ``sensor.gyro_bias_radps`` and Gaussian noise of
+            ``sensor.gyro_noise_radps``.
+        noise_radps: ``sensor.gyro_noise_radps`` (its square is the z variance of
+            angular_velocity_covariance).
+        frame_id: Header frame (the robot's, z up).
+    """
+
+    stamp_s: float
+    yaw_rate_radps: float
+    noise_radps: float
+    frame_id: str = "base_link"
+
+
+@dataclass(frozen=True)
 class EpisodeSummary:
     """How an episode ended (published as JSON on ``/taunav/sim/episode``).
 
@@ -193,6 +219,8 @@ class SimFrame:
         camera_info: The camera's CameraInfo.
         image: The frame (mono8).
         odometry: The ground-truth odometry.
+        imu: The gyro's reading over the frame period (published before the image, so that
+            a derotating node has it when the frame comes).
         episode: Set on the frame that ended an episode.
     """
 
@@ -201,6 +229,7 @@ class SimFrame:
     camera_info: CameraInfoData
     image: ImageData
     odometry: OdometryData
+    imu: ImuData
     episode: EpisodeSummary | None = None
 
 
@@ -438,12 +467,17 @@ class SimCore:
             stamp_s=stamp_s, pose=info["pose"], speed_mps=float(info["speed_mps"]),
             yaw_rate_radps=float(info["yaw_rate_radps"]),
         )  # fmt: skip
+        imu = ImuData(
+            stamp_s=stamp_s, yaw_rate_radps=float(info["gyro_yaw_rate_radps"]),
+            noise_radps=float(self._run.sensor.gyro_noise_radps),
+        )  # fmt: skip
         return SimFrame(
             stamp_s=stamp_s,
             clock_s=stamp_s if options.publish_clock else None,
             camera_info=camera_info,
             image=array_to_image(self._obs, stamp_s=stamp_s, frame_id=frame_id),
             odometry=odometry,
+            imu=imu,
             episode=episode,
         )
 
@@ -472,8 +506,8 @@ class SimLoop:
 
     Args:
         core: The core to run.
-        publish: Publishes one frame (clock, camera info, image, odometry, then the episode
-            summary if it has one).
+        publish: Publishes one frame (clock, camera info, IMU, image, odometry, then the
+            episode summary if it has one).
         ready: Whether the peers are there (:meth:`SimCore.ready` on the adapter's counts).
         ok: False once the node shuts down.
         log: Where the loop says what it does (the node's info logger).

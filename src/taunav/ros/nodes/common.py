@@ -295,6 +295,7 @@ class _YawRates:
         self._guard = _StampGuard()
         self._latest: tuple[float, float] | None = None  # (stamp_s, yaw_rate_radps)
         self.counts = {status.value: 0 for status in YawRateStatus}
+        self.samples = 0  # taken since construction
 
     def reset(self) -> None:
         """Forget every sample (the clock restarted)."""
@@ -322,6 +323,7 @@ class _YawRates:
         self._guard.accept(stamp)
         self._integral.add(stamp, rate)
         self._latest = (stamp, rate)
+        self.samples += 1
         return True
 
     def frame(self, stamp_s: float, *, max_age_s: float) -> tuple[float | None, YawRateStatus]:
@@ -374,6 +376,11 @@ class _YawRateInput:
     def yaw_rate_stats(self) -> dict[str, int]:
         """Frames by :class:`YawRateStatus` value since construction (a copy)."""
         return dict(self._yaw.counts)
+
+    @property
+    def yaw_rate_samples(self) -> int:
+        """Yaw-rate samples taken since construction (ignored ones not counted)."""
+        return self._yaw.samples
 
     def on_yaw_rate(self, stamp_s: float, yaw_rate_radps: float) -> bool:
         """Take one yaw-rate sample (IMU or odometry), the mean rate since the one before.

@@ -17,5 +17,8 @@ TOPICS: Final = MappingProxyType(
         "taus": "/tau_values",
         "cmd_vel": "/jackal_velocity_controller/cmd_vel",
         "debug_image": "/taunav/debug_image",
+        # The yaw rate of perception.derotation = imu (ros.yaw_rate_source picks one).
+        "imu": "/imu/data",
+        "odom": "/odom",
     }
 )

@@ -44,6 +44,7 @@ __all__ = [
     "flow_to_msg",
     "image_from_msg",
     "image_to_msg",
+    "imu_msg",
     "odometry_msg",
     "stamp_of",
     "taus_from_msg",
@@ -51,6 +52,8 @@ __all__ = [
     "twist_from_msg",
     "twist_stamped_to_msg",
     "twist_to_msg",
+    "yaw_rate_of_imu",
+    "yaw_rate_of_odometry",
 ]
 
 
@@ -261,6 +264,34 @@ def odometry_msg(
     msg.twist.twist.linear.x = float(speed_mps)
     msg.twist.twist.angular.z = float(yaw_rate_radps)
     return msg
+
+
+def imu_msg(
+    ros: Ros2, *, stamp_s: float, yaw_rate_radps: float, noise_radps: float, frame_id: str
+) -> Any:
+    """A sensor_msgs/Imu of a yaw-rate gyro: angular_velocity.z and its variance only.
+
+    Orientation and linear acceleration are not measured: their covariances' first element is
+    -1, as sensor_msgs/Imu says; the angular velocity's covariance is ``noise_radps**2`` on z
+    and unknown (0) elsewhere.
+    """
+    msg = ros.Imu()
+    _fill_header(msg, stamp_s, frame_id)
+    msg.angular_velocity.z = float(yaw_rate_radps)
+    msg.orientation_covariance[0] = -1.0
+    msg.linear_acceleration_covariance[0] = -1.0
+    msg.angular_velocity_covariance[8] = float(noise_radps) ** 2
+    return msg
+
+
+def yaw_rate_of_imu(msg: Any) -> tuple[float, float]:
+    """(stamp_s, yaw rate rad/s) of a sensor_msgs/Imu: ``angular_velocity.z`` (z up)."""
+    return stamp_of(msg), float(msg.angular_velocity.z)
+
+
+def yaw_rate_of_odometry(msg: Any) -> tuple[float, float]:
+    """(stamp_s, yaw rate rad/s) of a nav_msgs/Odometry: ``twist.twist.angular.z``."""
+    return stamp_of(msg), float(msg.twist.twist.angular.z)
 
 
 def clock_msg(ros: Ros2, stamp_s: float) -> Any:

@@ -12,6 +12,10 @@ Nodes (default names; thesis 4.2 and DESIGN.md section 6 for the topics):
 - :class:`CombinedNode` ``combined``: image in, Twist out in one process (lowest latency);
   optionally also OpticalFlow, TauValues and annotated frames on ``/taunav/debug_image``.
 
+With ``perception.derotation = imu`` the tau_computation and combined nodes also subscribe to
+the yaw rate, sensor_msgs/Imu on ``/imu/data`` or nav_msgs/Odometry on ``/odom``
+(``ros.yaw_rate_source``), and unsubscribe when it is set back to none.
+
 The simulator as a robot is :mod:`taunav.ros.ros2.sim_node`: this module (the robot side)
 imports nothing of the simulator.
 
@@ -37,6 +41,7 @@ import sys
 import threading
 from typing import TYPE_CHECKING, Any, Final
 
+from taunav.config.perception import Derotation
 from taunav.errors import ConfigError, TaunavError
 from taunav.ros.core import (
     TOPICS,
@@ -47,6 +52,7 @@ from taunav.ros.core import (
     TwistData,
     apply_parameters,
 )
+from taunav.ros.options import YawRateSource
 from taunav.ros.params import NODE_PARAMETERS
 from taunav.ros.ros2.messages import (
     compressed_from_msg,
@@ -57,6 +63,8 @@ from taunav.ros.ros2.messages import (
     taus_to_msg,
     twist_stamped_to_msg,
     twist_to_msg,
+    yaw_rate_of_imu,
+    yaw_rate_of_odometry,
 )
 from taunav.ros.ros2.messages import flow_from_msg as _flow_from_msg
 from taunav.ros.ros2.parameters import (
@@ -89,6 +97,9 @@ __all__ = [
 ]
 
 _RELIABLE_DEPTH: Final = 10
+#: Queue of the yaw-rate subscription: an IMU at 200 Hz sends 7 samples per frame at 30 Hz,
+#: and every one counts in the frame's mean rate.
+_YAW_RATE_DEPTH: Final = 50
 
 
 def _now_s(node: Any) -> float:
@@ -241,6 +252,7 @@ class _Shell:
                 previous, self._options = self._options, options
                 if options != previous:
                     self._options_changed(previous)
+                self._parameters_changed()
         except ConfigError as exc:
             self._logger.warning(f"parameter change refused: {exc}")
             return result(successful=False, reason=str(exc))
@@ -252,6 +264,49 @@ class _Shell:
 
     def _options_changed(self, previous: Ros2Options) -> None:
         """React to new adapter options (e.g. a new timer rate); the default: nothing."""
+
+    def _parameters_changed(self) -> None:
+        """React to any accepted parameter change; the default: nothing."""
+
+
+class _YawRateSubscription:
+    """The yaw-rate subscription of a tau-computing node (TauNode, CombinedNode).
+
+    Subscribed while the core's ``perception.derotation`` is imu, to the source of
+    ``ros.yaw_rate_source``; every sample goes to the core's ``on_yaw_rate``.
+    """
+
+    def __init__(self, shell: _Shell) -> None:
+        self._shell = shell
+        self._subscription: Any = None
+
+    def sync(self) -> None:
+        """Subscribe or unsubscribe as ``perception.derotation`` now says."""
+        shell = self._shell
+        wanted = shell.core.run_config.perception.derotation is Derotation.IMU
+        if wanted == (self._subscription is not None):
+            return
+        node = shell.node
+        if not wanted:
+            node.destroy_subscription(self._subscription)
+            self._subscription = None
+            node.get_logger().info("perception.derotation=none: yaw-rate topic unsubscribed")
+            return
+        ros = shell._ros  # the shell's own handle
+        if shell.options.yaw_rate_source is YawRateSource.IMU:
+            kind, name, topic, read = ros.Imu, "sensor_msgs/Imu", TOPICS["imu"], yaw_rate_of_imu
+        else:
+            kind, name, topic = ros.Odometry, "nav_msgs/Odometry", TOPICS["odom"]
+            read = yaw_rate_of_odometry
+        qos = ros.qos.QoSProfile(
+            depth=_YAW_RATE_DEPTH, reliability=ros.qos.ReliabilityPolicy.BEST_EFFORT
+        )  # best effort takes reliable publishers too
+        self._subscription = shell._subscribe(
+            kind, topic, qos, lambda msg: shell.core.on_yaw_rate(*read(msg))
+        )
+        resolved = self._subscription.topic_name
+        shell.core.yaw_rate_source = f"{resolved} ({name})"
+        node.get_logger().info(f"perception.derotation=imu: yaw rate from {name} on {resolved}")
 
 
 class _TickShell(_Shell):
@@ -362,11 +417,18 @@ class TauNode(_Shell):
             parameter_overrides=parameter_overrides,
         )  # fmt: skip
         self._taus = self.node.create_publisher(ros.TauValues, TOPICS["taus"], _RELIABLE_DEPTH)
+        # Before the flow: the executor serves a node's subscriptions in creation order, so a
+        # sample that came with a frame is taken first.
+        self._yaw_rate = _YawRateSubscription(self)
+        self._yaw_rate.sync()
         self._subscribe(ros.OpticalFlow, TOPICS["flow"], _RELIABLE_DEPTH, self._on_flow)
         self._subscribe(
             ros.CameraInfo, TOPICS["camera_info"], ros.qos.qos_profile_sensor_data,
             self._on_camera_info,
         )  # fmt: skip
+
+    def _parameters_changed(self) -> None:
+        self._yaw_rate.sync()
 
     def _on_flow(self, msg: Any) -> None:
         taus = self._core.on_flow(_flow_from_msg(msg))
@@ -450,8 +512,13 @@ class CombinedNode(_TickShell):
         self._flow = self.node.create_publisher(ros.OpticalFlow, TOPICS["flow"], _RELIABLE_DEPTH)
         self._taus = self.node.create_publisher(ros.TauValues, TOPICS["taus"], _RELIABLE_DEPTH)
         self._debug = self.node.create_publisher(ros.Image, TOPICS["debug_image"], sensor)
+        self._yaw_rate = _YawRateSubscription(self)  # before the images (see TauNode)
+        self._yaw_rate.sync()
         self._subscribe_images(self._on_image)
         self._subscribe(ros.CameraInfo, TOPICS["camera_info"], sensor, self._on_camera_info)
+
+    def _parameters_changed(self) -> None:
+        self._yaw_rate.sync()
 
     def _on_image(self, data: Any) -> None:
         out = self._core.on_image(data)

@@ -56,6 +56,7 @@ class Ros2:
         Image: ``sensor_msgs.msg.Image``.
         CompressedImage: ``sensor_msgs.msg.CompressedImage``.
         CameraInfo: ``sensor_msgs.msg.CameraInfo``.
+        Imu: ``sensor_msgs.msg.Imu``.
         Twist: ``geometry_msgs.msg.Twist``.
         TwistStamped: ``geometry_msgs.msg.TwistStamped``.
         Odometry: ``nav_msgs.msg.Odometry``.
@@ -74,6 +75,7 @@ class Ros2:
     Image: Any
     CompressedImage: Any
     CameraInfo: Any
+    Imu: Any
     Twist: Any
     TwistStamped: Any
     Odometry: Any
@@ -160,6 +162,7 @@ def load_ros2() -> Ros2:
         Image=sensor_msgs.Image,
         CompressedImage=sensor_msgs.CompressedImage,
         CameraInfo=sensor_msgs.CameraInfo,
+        Imu=sensor_msgs.Imu,
         Twist=geometry_msgs.Twist,
         TwistStamped=geometry_msgs.TwistStamped,
         Odometry=_import("nav_msgs.msg").Odometry,

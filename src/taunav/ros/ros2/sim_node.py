@@ -6,8 +6,11 @@ at start): the options of :class:`~taunav.ros.options.SimOptions` by their names
 of the ``camera``, ``robot``, ``sim`` and ``sensor`` sections (``camera.width_px``,
 ``sensor.profile``, ...: the environment of ``taunav run``, lens and sensor effects included).
 It subscribes to cmd_vel (Twist, or TwistStamped with ``cmd_vel_stamped``) and publishes,
-per frame, ``/clock``, ``/front/camera_info``, ``/front/image_raw`` (mono8) and ``/odom``
-(nav_msgs/Odometry), all at the frame's simulated stamp, plus a JSON summary of each finished
+per frame, ``/clock``, ``/front/camera_info``, ``/imu/data`` (sensor_msgs/Imu: the simulated
+gyro's yaw rate, ``sensor.gyro_noise_radps`` and ``sensor.gyro_bias_radps``, for
+``perception.derotation = imu``; before the image, so a node has it when the frame comes),
+``/front/image_raw`` (mono8) and ``/odom`` (nav_msgs/Odometry, ground truth), all at the
+frame's simulated stamp, plus a JSON summary of each finished
 episode on ``/taunav/sim/episode`` (std_msgs/String, transient local: late subscribers get the
 last one). Pacing, command timeout and episode ends are the core's; a
 :class:`~taunav.ros.sim_core.SimLoop` thread publishes beside the executor.
@@ -29,6 +32,7 @@ from taunav.ros.ros2.messages import (
     camera_info_msg,
     clock_msg,
     image_to_msg,
+    imu_msg,
     odometry_msg,
     twist_from_msg,
 )
@@ -105,6 +109,7 @@ class SimNode:
         self._camera_info = self.node.create_publisher(
             ros.CameraInfo, SIM_TOPICS["camera_info"], _IMAGE_DEPTH
         )
+        self._imu = self.node.create_publisher(ros.Imu, SIM_TOPICS["imu"], _DEPTH)
         self._images = self.node.create_publisher(ros.Image, SIM_TOPICS["image"], _IMAGE_DEPTH)
         self._odom = self.node.create_publisher(ros.Odometry, SIM_TOPICS["odom"], _DEPTH)
         self._episode = self.node.create_publisher(string, SIM_TOPICS["episode"], latched)
@@ -189,6 +194,11 @@ class SimNode:
             ros, stamp_s=info.stamp_s, frame_id=info.frame_id, width=pinhole.width,
             height=pinhole.height, fx=pinhole.fx, fy=pinhole.fy, cx=pinhole.cx, cy=pinhole.cy,
             d=info.d,
+        ))  # fmt: skip
+        imu = frame.imu
+        self._imu.publish(imu_msg(
+            ros, stamp_s=imu.stamp_s, yaw_rate_radps=imu.yaw_rate_radps,
+            noise_radps=imu.noise_radps, frame_id=imu.frame_id,
         ))  # fmt: skip
         self._images.publish(image_to_msg(ros, frame.image))
         odom = frame.odometry
