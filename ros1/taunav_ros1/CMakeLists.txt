@@ -12,6 +12,7 @@ catkin_install_python(
     scripts/controller_node
     scripts/combined_node
     scripts/sim_node
+    scripts/maps_node
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 

@@ -31,6 +31,8 @@ setup(
             "combined = taunav.ros.ros2.nodes:combined_main",
             # The only executable that imports the simulator.
             "sim = taunav.ros.ros2.sim_node:sim_main",
+            # The keypoint map and flow histogram as images (off by default in the launch file).
+            "maps = taunav.ros.ros2.maps_node:maps_main",
         ],
     },
 )

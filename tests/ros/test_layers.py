@@ -16,20 +16,23 @@ from pathlib import Path
 
 ROS = Path(__file__).resolve().parents[2] / "src" / "taunav" / "ros"
 
-#: Modules a robot imports to run the flow, tau, controller and combined nodes.
+#: Modules a robot imports to run the flow, tau, controller, combined and maps nodes.
 ROBOT_SIDE = (
     "taunav.ros",
     "taunav.ros.convert",
     "taunav.ros.core",
     "taunav.ros.msgdefs",
     "taunav.ros.nodes",
+    "taunav.ros.nodes.maps",
     "taunav.ros.options",
     "taunav.ros.params",
+    "taunav.ros.ros1.maps_node",
     "taunav.ros.ros1.messages",
     "taunav.ros.ros1.msgs",
     "taunav.ros.ros1.nodes",
     "taunav.ros.ros1.parameters",
     "taunav.ros.ros1.runtime",
+    "taunav.ros.ros2.maps_node",
     "taunav.ros.ros2.messages",
     "taunav.ros.ros2.nodes",
     "taunav.ros.ros2.parameters",

@@ -996,3 +996,64 @@ def test_camera_faults_keep_the_nodes_up_and_stop_the_robot_while_blind(
             run.check_healthy()
     finally:
         run.close()
+
+
+def test_the_maps_node_publishes_both_images_and_they_follow_the_flow(
+    graph: Ros1Graph, msgs: Any
+) -> None:
+    # The thesis's extra nodes (4.2): OpticalFlow in, keypoint map and flow histogram (rgb8) out.
+    node = graph.node("maps", "__name:=maps_live", "_maps/period_s:=0.2", "_maps/width_px:=320",
+                      "/optical_flow:=/maps_test/flow")  # fmt: skip
+    keypoints = Listener("/taunav/keypoint_map", Image)
+    histogram = Listener("/taunav/flow_histogram", Image)
+    publisher = rospy.Publisher("/maps_test/flow", msgs.optical_flow, queue_size=10)
+
+    def flow(stamp_s: float, *, x_px: float, speed_pxps: float) -> Any:
+        msg = msgs.optical_flow()
+        msg.header.stamp = rospy.Time.from_sec(stamp_s)
+        msg.header.frame_id = "front_camera"
+        msg.height, msg.width, msg.dt = HEIGHT, WIDTH, 1 / RATE_HZ
+        y = np.linspace(10.0, HEIGHT - 10.0, 40, dtype=np.float32)
+        msg.x, msg.y = np.full_like(y, x_px), y
+        msg.vx, msg.vy = np.full_like(y, speed_pxps), np.zeros_like(y)
+        return msg
+
+    def received(stamp_s: float) -> list[Any]:
+        def of(box: Listener) -> list[Any]:
+            return [m for m in box.snapshot() if abs(_stamp_s(m) - stamp_s) < 1e-6]
+
+        wait_until(graph, lambda: bool(of(keypoints) and of(histogram)), timeout_s=20,
+                   what=f"the maps of the flow stamped {stamp_s}")  # fmt: skip
+        return [of(keypoints)[0], of(histogram)[0]]
+
+    try:
+        wait_until(
+            graph,
+            lambda: (
+                publisher.get_num_connections() > 0
+                and keypoints.subscriber.get_num_connections() > 0
+                and histogram.subscriber.get_num_connections() > 0
+            ),
+            timeout_s=30,
+            what="the maps node\n" + graph.logs(),
+        )
+        assert rospy.get_param("/maps_live/maps/period_s") == 0.2
+        assert rospy.get_param("/maps_live/layout") == "reference"
+        publisher.publish(flow(10.0, x_px=30.0, speed_pxps=2.0))
+        first = received(10.0)
+        # Ten seconds later (past the 5 s window): features on the right, 100x faster.
+        publisher.publish(flow(20.0, x_px=160.0, speed_pxps=200.0))
+        second = received(20.0)
+        for msg in (*first, *second):
+            assert (msg.encoding, msg.width, msg.step) == ("rgb8", 320, 960)
+            assert len(msg.data) == msg.height * msg.step
+        for before, after in zip(first, second, strict=True):
+            assert bytes(before.data) != bytes(after.data)
+    finally:
+        keypoints.close()
+        histogram.close()
+        publisher.unregister()
+        node.stop()
+    bad = graph.node("maps", "__name:=maps_bad", "_maps/period_s:=0.01", must_live=False)
+    assert bad.popen.wait(timeout=30) == 2
+    assert "parameter ~maps/period_s = 0.01 refused" in bad.log()

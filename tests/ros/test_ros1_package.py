@@ -56,7 +56,7 @@ def test_defaults_file_changes_nothing_it_only_spells_out_the_defaults() -> None
     assert not differ, f"(file, code) defaults differ: {differ}"
 
 
-@pytest.mark.parametrize("node", [n for n in nodes.Node if n is not nodes.Node.SIM])
+@pytest.mark.parametrize("node", list(runtime.CORE_NAMES))
 def test_defaults_file_values_have_the_parameter_types(node: nodes.Node) -> None:
     section = yaml.safe_load(DEFAULTS.read_text(encoding="utf-8"))[nodes.NODE_NAMES[node]]
     for spec in NODE_PARAMETERS[runtime.CORE_NAMES[node]]:
@@ -107,6 +107,18 @@ def test_launch_file_starts_only_scripts_that_exist_and_are_executable() -> None
         assert f"scripts/{kind}" in cmake
 
 
+def test_launch_file_starts_the_maps_node_only_when_asked() -> None:
+    launch = ET.parse(LAUNCH).getroot()
+    args = {a.get("name"): a.get("default") for a in launch.iter("arg")}
+    assert args["maps"] == "false"
+    maps = next(n for n in launch.iter("node") if n.get("name") == "taunav_maps")
+    assert maps.get("if") == "$(arg maps)"
+    # With the combined node, the maps node needs its flow published.
+    combined = next(n for n in launch.iter("node") if n.get("name") == "taunav_combined")
+    flow = [p for p in combined.iter("param") if p.get("name") == "ros/publish_flow"]
+    assert [(p.get("if"), p.get("value")) for p in flow] == [("$(arg maps)", "true")]
+
+
 def test_launch_file_remaps_the_default_topics_relative_to_its_namespace() -> None:
     launch = ET.parse(LAUNCH).getroot()
     remapped = {r.get("from") for r in launch.iter("remap")}
@@ -154,7 +166,7 @@ def test_main_without_a_node_is_exit_2_with_one_line(capsys: pytest.CaptureFixtu
     assert nodes.main(["walk"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1
-    assert "expected one node name (flow, tau, controller, combined, sim)" in err
+    assert "expected one node name (flow, tau, controller, combined, sim, maps)" in err
     assert nodes.main([]) == 2
 
 

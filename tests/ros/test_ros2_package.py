@@ -51,6 +51,7 @@ from taunav.ros.ros2.messages import (
     twist_to_msg,
 )
 from taunav.ros.ros2.parameters import (
+    MAPS_NODE_NAME,
     SIM_NODE_NAME,
     ImageTransport,
     Ros2Options,
@@ -63,7 +64,7 @@ from taunav.sim.world import Pose2D
 
 ROOT = Path(__file__).resolve().parents[2]
 ROS2 = ROOT / "ros2"
-EXECUTABLES = ("flow", "tau", "controller", "combined", "sim")
+EXECUTABLES = ("flow", "tau", "controller", "combined", "sim", "maps")
 
 
 # -- packages, files, scripts (no middleware) ------------------------------------------------
@@ -84,7 +85,10 @@ def test_parameter_file_is_every_default() -> None:
         "stale: python -m taunav.ros.ros2.parameters > ros2/taunav_ros/config/taunav.yaml"
     )
     document = yaml.safe_load(path.read_text(encoding="utf-8"))
-    assert list(document) == [f"/**/{node}" for node in (*NODE_NAMES, SIM_NODE_NAME)]
+    assert list(document) == [
+        f"/**/{node}" for node in (*NODE_NAMES, SIM_NODE_NAME, MAPS_NODE_NAME)
+    ]
+    assert document["/**/maps"]["ros__parameters"]["maps"]["period_s"] == 1.0
     controller = document["/**/controller"]["ros__parameters"]
     assert controller["spa"]["alpha_s"] == 0.4  # thesis 3.2.1
     assert controller["ros"]["tick_hz"] == 10.0
@@ -137,8 +141,11 @@ def test_launch_file_names_real_executables_nodes_and_topics() -> None:
             launched[ast.literal_eval(kw["executable"])] = ast.literal_eval(kw["name"])
     assert launched == {"flow": "optical_flow", "tau": "tau_computation",
                         "controller": "controller", "combined": "combined",
-                        "sim": SIM_NODE_NAME}  # fmt: skip
-    assert set(launched.values()) == {*NODE_NAMES, SIM_NODE_NAME}
+                        "sim": SIM_NODE_NAME, "maps": MAPS_NODE_NAME}  # fmt: skip
+    assert set(launched.values()) == {*NODE_NAMES, SIM_NODE_NAME, MAPS_NODE_NAME}
+    # The maps node is off by default; with the combined node it needs the flow published.
+    assert 'DeclareLaunchArgument("maps", default_value="false")' in text
+    assert '{"ros.publish_flow": True}' in text
     for key in ("image", "camera_info", "cmd_vel"):
         assert f'"{TOPICS[key]}"' in text  # remapped from the nodes' default topics
 

@@ -279,3 +279,19 @@ taunav_sim:
     physics_hz: 100.0  # Maximum physics step rate.
     skip_unused_frames: true  # Render and track only the frames the controller can use (needs_frame): in Sense-Perceive-Act mode the act phase's frames but its last are physics only. The controller then sees exactly the flow it would otherwise pool, except that the tracker starts afresh at each sense phase instead of carrying its tracks through the act phase. With a video every frame is still rendered, but only these are tracked, so the run is the same with or without camera.mp4. Ignored in continuous mode.
     time_limit_s: 0.0  # Episode time limit; 0 = the world's own.
+taunav_maps:
+  layout: reference  # Region layout preset.
+  maps:
+    bins: 50  # Logarithmic bins of the |v| and tau histograms.
+    grid_cols: 24  # Cells of the density map across the image.
+    grid_rows: 15  # Cells of the density map down the image.
+    max_keypoints: 5000  # Most features drawn on the keypoint map (every 2^k-th of the window).
+    period_s: 1.0  # Render and publish the two images at most once per this many seconds of the node's clock, in [0.1, 3600] (only while new flow arrived since the last ones).
+    width_px: 960  # Width of the published images, pixels, in [320, 4096] (height: the figure's aspect ratio).
+    window_s: 5.0  # The maps accumulate the flow fields of the last this many seconds (message stamps), in [0.01, 3600].
+  tau:
+    early_trim_fraction: 0.3  # Trim fraction of the early samples, in [0, 0.5).
+    early_window_s: 0.0  # Samples whose frame stamp lies less than this after the first frame of the window are trimmed with early_trim_fraction instead (thesis 5.2: taus at the start of the sense phase still carry rotation). 0 disables it. >= 0.
+    feature_position: current  # Where each feature's p is measured: CURRENT (thesis) or PREVIOUS frame (see FeaturePosition).
+    min_count: 10  # A region needs at least this many samples left after trimming, else its tau is missing (NaN). >= 1.
+    trim_fraction: 0.15  # Fraction of the sorted samples dropped at each end: int(f * n) values at the low and at the high end (Listing 5.1). In [0, 0.5).

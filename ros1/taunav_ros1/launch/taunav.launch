@@ -8,6 +8,7 @@
     roslaunch taunav_ros1 taunav.launch use_sim_time:=true    # Gazebo (jackal_gazebo)
     roslaunch taunav_ros1 taunav.launch sim:=true             # taunav's simulator, no Gazebo
     roslaunch taunav_ros1 taunav.launch combined:=true image:=/camera/image_raw
+    roslaunch taunav_ros1 taunav.launch maps:=true            # + keypoint map, flow histogram
 
   Parameters: config (a YAML file of private parameters per node; default: the defaults, see
   config/defaults.yaml), or edit single values with rosparam before the launch.
@@ -16,6 +17,8 @@
   <arg name="ns" default="/" doc="namespace of the nodes and of their relative topics"/>
   <arg name="combined" default="false" doc="one combined node instead of three"/>
   <arg name="sim" default="false" doc="start taunav's simulator as the robot (no Gazebo)"/>
+  <arg name="maps" default="false"
+       doc="also publish the keypoint map and flow histogram images (the maps node)"/>
   <arg name="use_sim_time" default="$(arg sim)" doc="true with Gazebo or taunav's simulator"/>
   <arg name="world" default="corridor" doc="simulator world: bundled id or .yaml path"/>
   <arg name="seed" default="0" doc="simulator episode seed"/>
@@ -42,6 +45,11 @@
             output="$(arg output)"/>
     </group>
     <node if="$(arg combined)" pkg="taunav_ros1" type="combined_node" name="taunav_combined"
+          output="$(arg output)">
+      <!-- The maps node reads the flow: the combined node publishes it then. -->
+      <param if="$(arg maps)" name="ros/publish_flow" value="true"/>
+    </node>
+    <node if="$(arg maps)" pkg="taunav_ros1" type="maps_node" name="taunav_maps"
           output="$(arg output)"/>
 
     <node if="$(arg sim)" pkg="taunav_ros1" type="sim_node" name="taunav_sim"

@@ -268,3 +268,20 @@
       gyro_bias_radps: 0.003
       gyro_noise_radps: 0.005
       profile: ideal
+/**/maps:
+  ros__parameters:
+    maps:
+      period_s: 1.0
+      window_s: 5.0
+      width_px: 960
+      grid_cols: 24
+      grid_rows: 15
+      bins: 50
+      max_keypoints: 5000
+    layout: reference
+    tau:
+      early_trim_fraction: 0.3
+      early_window_s: 0.0
+      feature_position: current
+      min_count: 10
+      trim_fraction: 0.15

@@ -208,12 +208,14 @@ class MapsCore:
         """Flow fields in the window."""
         return len(self._window)
 
-    def apply(self, values: Mapping[str, Any]) -> None:
-        """Change parameters (names of :func:`maps_specs`, values in their ROS form), all or none.
+    def check(self, values: Mapping[str, Any]) -> tuple[MapsOptions, RunConfig]:
+        """The options and configuration ``values`` would give, changing nothing.
+
+        Args:
+            values: Parameter name (of :func:`maps_specs`) -> value in its ROS form.
 
         Raises:
-            ConfigError: Naming the parameter, for an unknown one or a value refused; the core
-                keeps its values then.
+            ConfigError: Naming the parameter, for an unknown one or a value refused.
         """
         names = [s.name for s in maps_specs()]
         for name in values:
@@ -223,9 +225,16 @@ class MapsCore:
         prefix = f"{MAPS_SECTION}."
         own = {k.removeprefix(prefix): v for k, v in values.items() if k.startswith(prefix)}
         config = {k: v for k, v in values.items() if not k.startswith(prefix)}
-        options = apply_overrides(self._options, own)
-        self._run = apply_overrides(self._run, config)
-        self._options = options
+        return apply_overrides(self._options, own), apply_overrides(self._run, config)
+
+    def apply(self, values: Mapping[str, Any]) -> None:
+        """Change parameters (names of :func:`maps_specs`, values in their ROS form), all or none.
+
+        Raises:
+            ConfigError: Naming the parameter, for an unknown one or a value refused; the core
+                keeps its values then.
+        """
+        self._options, self._run = self.check(values)
         self._fresh = bool(self._window)  # redraw with the new values
 
     def parameter_values(self) -> dict[str, object]:

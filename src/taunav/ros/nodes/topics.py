@@ -17,6 +17,9 @@ TOPICS: Final = MappingProxyType(
         "taus": "/tau_values",
         "cmd_vel": "/jackal_velocity_controller/cmd_vel",
         "debug_image": "/taunav/debug_image",
+        # The maps node's images (thesis 4.2's keypoint-map and optical-flow-histogram nodes).
+        "keypoint_map": "/taunav/keypoint_map",
+        "flow_histogram": "/taunav/flow_histogram",
         # The yaw rate of perception.derotation = imu (ros.yaw_rate_source picks one).
         "imu": "/imu/data",
         "odom": "/odom",

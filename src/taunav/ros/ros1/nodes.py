@@ -17,10 +17,15 @@ with the ROS 2 adapter, and so are the parameter names, defaults and topics.
 - ``combined`` (``taunav_combined``): /front/image_raw and camera_info -> cmd_vel in one
   process; with ``~ros/publish_flow``, ``~ros/publish_taus``, ``~ros/publish_debug_image`` also
   /optical_flow, /tau_values and /taunav/debug_image (annotated bgr8), while subscribed.
+- With ``~perception/derotation: imu`` the tau and combined nodes also subscribe to the yaw
+  rate: imu/data (sensor_msgs/Imu) or odom (nav_msgs/Odometry), as ``~ros/yaw_rate_source``
+  says.
 - ``sim`` (``taunav_sim``): taunav's simulator as a robot: cmd_vel -> front/image_raw,
   front/camera_info, /clock, odom (nav_msgs/Odometry) and taunav/sim/episode (std_msgs/String,
   JSON, latched). It lives in :mod:`taunav.ros.ros1.sim_node`, imported only when ``main``
   starts it: this module (the robot side) imports nothing of the simulator.
+- ``maps`` (``taunav_maps``): /optical_flow -> taunav/keypoint_map and taunav/flow_histogram
+  (sensor_msgs/Image, rgb8; thesis 4.2's extra nodes), in :mod:`taunav.ros.ros1.maps_node`.
 
 Topics are remapped the rospy way (``/front/image_raw:=/camera/image``). Parameters are private
 and named after their dotted keys with ``/`` for ``.`` (``~spa/alpha_s``, set on the command
@@ -32,9 +37,9 @@ Bad messages (unknown encodings, step/size mismatch, stamps out of order) are lo
 warning per kind every few seconds and dropped; the node keeps running, and the controller
 commands zero speed while no valid perception arrives (its timer calls ``on_tick``).
 
-Run a node with ``taunav-ros1-flow`` (and ``-tau``, ``-controller``, ``-combined``, ``-sim``) or
-``python -m taunav.ros.ros1.nodes flow [ROS arguments]``. rospy is imported when a node starts,
-so ``import taunav`` never needs it.
+Run a node with ``taunav-ros1-flow`` (and ``-tau``, ``-controller``, ``-combined``, ``-sim``,
+``-maps``) or ``python -m taunav.ros.ros1.nodes flow [ROS arguments]``. rospy is imported when a
+node starts, so ``import taunav`` never needs it.
 """
 
 from __future__ import annotations
@@ -45,6 +50,7 @@ import threading
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any, Final
 
+from taunav.config.perception import Derotation
 from taunav.errors import InputError, TaunavError
 from taunav.ros.core import (
     TOPICS,
@@ -56,7 +62,7 @@ from taunav.ros.core import (
     TauCore,
     TwistData,
 )
-from taunav.ros.options import AdapterOptions, ImageTransport
+from taunav.ros.options import AdapterOptions, ImageTransport, YawRateSource
 from taunav.ros.ros1.messages import (
     compressed_from_ros,
     flow_from_ros,
@@ -67,6 +73,8 @@ from taunav.ros.ros1.messages import (
     taus_to_ros,
     twist_stamped_to_ros,
     twist_to_ros,
+    yaw_rate_of_imu,
+    yaw_rate_of_odometry,
 )
 from taunav.ros.ros1.parameters import (
     configured_core,
@@ -106,6 +114,7 @@ __all__ = [
 _IMAGE_BUFFER_BYTES: Final = 1 << 24  # rospy's 64 KiB default splits a 752x480 frame: latency
 _SENSOR_QUEUE: Final = 1  # only the newest frame matters; older ones would add latency
 _DATA_QUEUE: Final = 10
+_YAW_RATE_QUEUE: Final = 50  # an IMU at 200 Hz sends 7 samples per frame; each one counts
 
 
 class _ImageInput:
@@ -171,6 +180,51 @@ class _IntrinsicsInput:
             self._warn(f"camera_info ignored: cannot read the message ({exc})")
             return
         self._apply(height=height, width=width, k=k, d=d)
+
+
+class _YawRateInput:
+    """Subscribes to the yaw rate when the core's ``perception.derotation`` is imu.
+
+    ``ros.yaw_rate_source`` picks imu/data (sensor_msgs/Imu) or odom (nav_msgs/Odometry);
+    each sample goes to the core's ``on_yaw_rate`` under the node's lock. Created before the
+    image or flow subscriber, so that its callbacks are ready first.
+    """
+
+    def __init__(
+        self, api: Api, options: AdapterOptions, core: Any, lock: Any, warn: Callable[[str], None]
+    ) -> None:
+        self._core = core
+        self._lock = lock
+        self._warn = warn
+        self.subscriber: Any = None
+        if core.run_config.perception.derotation is not Derotation.IMU:
+            return
+        rospy = api.rospy
+        if options.yaw_rate_source is YawRateSource.IMU:
+            kind = importlib.import_module("sensor_msgs.msg").Imu
+            name, key, self._read = "sensor_msgs/Imu", "imu", yaw_rate_of_imu
+        else:
+            try:
+                kind = importlib.import_module("nav_msgs.msg").Odometry
+            except ImportError as exc:
+                msg = f"ros.yaw_rate_source=odom needs nav_msgs ({exc}): install python3-nav-msgs"
+                raise InputError(msg) from exc
+            name, key, self._read = "nav_msgs/Odometry", "odom", yaw_rate_of_odometry
+        self.subscriber = rospy.Subscriber(
+            topic(key), kind, self._on_sample, queue_size=_YAW_RATE_QUEUE
+        )
+        resolved = rospy.resolve_name(topic(key))
+        core.yaw_rate_source = f"{resolved} ({name})"
+        rospy.loginfo(f"perception.derotation=imu: yaw rate from {name} on {resolved}")
+
+    def _on_sample(self, msg: Any) -> None:
+        try:
+            stamp_s, rate = self._read(msg)
+        except (AttributeError, TypeError, ValueError) as exc:
+            self._warn(f"yaw-rate sample dropped: cannot read the message ({exc})")
+            return
+        with self._lock:
+            self._core.on_yaw_rate(stamp_s, rate)
 
 
 class _ModeLog:
@@ -257,6 +311,7 @@ class TauNode:
         self._publisher = rospy.Publisher(topic("taus"), api.tau_values, queue_size=_DATA_QUEUE)
         if options.use_camera_info:
             self._info = _IntrinsicsInput(api, self._camera_info, self._warn)
+        self._yaw_rate = _YawRateInput(api, options, self._core, self._lock, self._warn)
         self._subscriber = rospy.Subscriber(
             topic("flow"), api.optical_flow, self._on_flow, queue_size=_DATA_QUEUE
         )
@@ -328,6 +383,7 @@ class CombinedNode:
         self._debug = rospy.Publisher(topic("debug_image"), api.image, queue_size=1)
         if options.use_camera_info:
             self._info = _IntrinsicsInput(api, self._camera_info, self._warn)
+        self._yaw_rate = _YawRateInput(api, options, self._core, self._lock, self._warn)
         self._input = _ImageInput(api, options.image_transport, self._on_image, self._warn)
 
     def _camera_info(self, *, height: int, width: int, k: list[float], d: list[float]) -> bool:
@@ -368,6 +424,8 @@ def _node_class(node: Node) -> Any:
     """The class of a node; the simulator's module is imported only to run it."""
     if node is Node.SIM:
         return importlib.import_module("taunav.ros.ros1.sim_node").SimNode
+    if node is Node.MAPS:
+        return importlib.import_module("taunav.ros.ros1.maps_node").MapsNode
     return _NODE_CLASSES[node]
 
 
@@ -380,7 +438,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run one node until shutdown: ``main(["flow", "_spa/alpha_s:=0.4", ...])``.
 
     Args:
-        argv: The node (flow, tau, controller, combined, sim) and ROS arguments (remappings
+        argv: The node (flow, tau, controller, combined, sim, maps) and ROS arguments (remappings
             ``from:=to``, private parameters ``_name:=value``, ``__name:=``, ...); default
             ``sys.argv[1:]``. ``["--defaults"]`` prints :func:`defaults_yaml` instead.
 

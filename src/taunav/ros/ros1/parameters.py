@@ -21,6 +21,7 @@ import yaml
 
 from taunav.errors import ConfigError, did_you_mean
 from taunav.ros.core import NODE_PARAMETERS, apply_parameters, parameter_values
+from taunav.ros.nodes.maps import maps_specs
 from taunav.ros.options import (
     SIM_OPTIONS,
     AdapterOptions,
@@ -83,10 +84,13 @@ def node_specs(node: Node) -> tuple[ParamSpec, ...]:
     """Every private parameter of a node, named by its dotted key (the ROS 2 node's names).
 
     Robot-side nodes: their core's parameters, then their adapter options (``ros.*``); the
-    simulator: its options, then the run-configuration keys it reads.
+    simulator: its options, then the run-configuration keys it reads; the maps node:
+    ``maps.*``, ``layout``, ``tau.*`` (:func:`~taunav.ros.nodes.maps.maps_specs`).
     """
     if node is Node.SIM:
         return (*SIM_OPTIONS.values(), *sim_config_specs())
+    if node is Node.MAPS:
+        return maps_specs()
     core = CORE_NAMES[node]
     return (*NODE_PARAMETERS[core], *adapter_option_specs(core))
 
@@ -215,4 +219,7 @@ def defaults_yaml() -> str:
     config = sorted(sim_config_specs(), key=lambda spec: spec.name)
     sim += [(spec.name, spec.default, spec.description) for spec in config]
     _emit(lines, sim)
+    lines.append(f"{NODE_NAMES[Node.MAPS]}:")
+    maps = [(spec.name, spec.default, spec.description) for spec in maps_specs()]
+    _emit(lines, sorted(maps, key=lambda e: e[0]))
     return "\n".join(lines) + "\n"

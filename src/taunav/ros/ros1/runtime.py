@@ -1,6 +1,6 @@
 """What every ROS 1 node process of taunav shares: the nodes' names, rospy, throttled warnings.
 
-- :class:`Node` and :data:`NODE_NAMES`: the five nodes and their rospy names (their private
+- :class:`Node` and :data:`NODE_NAMES`: the six nodes and their rospy names (their private
   parameters live under ``/<name>/``); :data:`CORE_NAMES`: the core of each robot-side node,
   the key of :data:`taunav.ros.params.NODE_PARAMETERS`.
 - :class:`Api` / :func:`load_api`: rospy and the message classes, imported when a node starts
@@ -36,6 +36,7 @@ class Node(enum.Enum):
     CONTROLLER = "controller"
     COMBINED = "combined"
     SIM = "sim"
+    MAPS = "maps"
 
 
 #: rospy node name of each node; its private parameters live under ``/<name>/``.
@@ -46,6 +47,7 @@ NODE_NAMES: Final = MappingProxyType(
         Node.CONTROLLER: "taunav_controller",
         Node.COMBINED: "taunav_combined",
         Node.SIM: "taunav_sim",
+        Node.MAPS: "taunav_maps",
     }
 )
 

@@ -4,7 +4,9 @@ Each node declares the parameters of its core (:data:`taunav.ros.params.NODE_PAR
 dotted configuration keys such as ``spa.alpha_s``) and the adapter's own options
 (:class:`~taunav.ros.options.AdapterOptions`, keys ``ros.*``; the table the ROS 1 adapter reads
 too), with their defaults, descriptions and types. The simulator node declares
-:class:`~taunav.ros.options.SimOptions` by their own names and its run-configuration keys.
+:class:`~taunav.ros.options.SimOptions` by their own names and its run-configuration keys; the
+maps node its ``maps.*`` options, ``layout`` and ``tau.*``
+(:func:`~taunav.ros.nodes.maps.maps_specs`).
 A change at run time (``ros2 param set``, a parameter service call) goes through one callback
 that builds the new configuration (:func:`taunav.ros.params.apply_parameters`,
 :func:`apply_options`): an invalid value is rejected with the ConfigError text as the reason and
@@ -22,6 +24,7 @@ from typing import TYPE_CHECKING, Any, Final
 import yaml
 
 from taunav.errors import ConfigError, did_you_mean
+from taunav.ros.nodes.maps import maps_specs
 from taunav.ros.options import (
     NODE_OPTIONS,
     SIM_OPTIONS,
@@ -41,6 +44,7 @@ if TYPE_CHECKING:
     from taunav.ros.ros2.runtime import Ros2
 
 __all__ = [
+    "MAPS_NODE_NAME",
     "OPTION_KEYS",
     "SIM_NODE_NAME",
     "START_ONLY",
@@ -60,6 +64,8 @@ __all__ = [
 
 #: Default name of the simulator node (:mod:`taunav.ros.ros2.sim_node`).
 SIM_NODE_NAME: Final = "sim"
+#: Default name of the maps node (:mod:`taunav.ros.ros2.maps_node`).
+MAPS_NODE_NAME: Final = "maps"
 
 #: The adapter's own options; one definition with the ROS 1 adapter's (taunav.ros.options).
 Ros2Options = AdapterOptions
@@ -76,10 +82,12 @@ def option_specs(node: str) -> tuple[ParamSpec, ...]:
 def node_specs(node: str) -> tuple[ParamSpec, ...]:
     """Every parameter a node declares (its core's, then its ``ros.*`` options).
 
-    ``sim``: the simulator's options and its run-configuration keys.
+    ``sim``: the simulator's options and its run-configuration keys; ``maps``: the maps node's.
     """
     if node == SIM_NODE_NAME:
         return (*SIM_OPTIONS.values(), *sim_config_specs())
+    if node == MAPS_NODE_NAME:
+        return maps_specs()
     return (*NODE_PARAMETERS[node], *option_specs(node))
 
 
@@ -163,8 +171,8 @@ def default_parameters_yaml() -> str:
     """A ROS 2 parameter file with every node's parameters at their defaults.
 
     One section per node (the names of :data:`taunav.ros.params.NODE_NAMES`, then the simulator
-    node ``sim``), keys nested at their dots; optional keys that are unset by default are left
-    out (a comment lists them).
+    node ``sim`` and the maps node ``maps``), keys nested at their dots; optional keys that are
+    unset by default are left out (a comment lists them).
     """
     lines = [
         "# Every parameter of taunav's ROS 2 nodes at its default; a test keeps it in step.",
@@ -172,7 +180,7 @@ def default_parameters_yaml() -> str:
         "# Optional keys unset by default (set them to a value to use one) are listed per node.",
     ]
     document: dict[str, Any] = {}
-    nodes = {node: node_specs(node) for node in (*NODE_NAMES, SIM_NODE_NAME)}
+    nodes = {node: node_specs(node) for node in (*NODE_NAMES, SIM_NODE_NAME, MAPS_NODE_NAME)}
     for node, specs in nodes.items():
         tree: dict[str, Any] = {}
         unset = []
