@@ -1057,3 +1057,141 @@ def test_the_maps_node_publishes_both_images_and_they_follow_the_flow(
     bad = graph.node("maps", "__name:=maps_bad", "_maps/period_s:=0.01", must_live=False)
     assert bad.popen.wait(timeout=30) == 2
     assert "parameter ~maps/period_s = 0.01 refused" in bad.log()
+
+
+# -- perception.derotation = imu ------------------------------------------------------------
+
+
+def _turning(count: int) -> tuple[list[np.ndarray], list[float]]:
+    """Frames of a left turn at 0.6 rad/s up the corridor, and each frame's true mean yaw rate."""
+    env = make("corridor", camera=CameraConfig(width_px=WIDTH, height_px=HEIGHT, rate_hz=RATE_HZ))
+    obs, info = env.reset(seed=0)
+    images, rates = [], []
+    for _ in range(count):
+        images.append(obs)
+        rates.append(float(info["true_yaw_rate_radps"]))
+        obs, _, _, info = env.step((0.3, 0.6))
+    return images, rates
+
+
+@pytest.mark.filterwarnings("ignore:TauStage:UserWarning")  # the stage's own, once
+def test_the_combined_node_derotates_with_the_imu_and_says_when_it_is_missing(
+    graph: Ros1Graph, msgs: Any
+) -> None:
+    from nav_msgs.msg import Odometry  # noqa: PLC0415  # with rospy
+    from sensor_msgs.msg import CameraInfo, Imu  # noqa: PLC0415
+
+    from taunav.config import RunConfig, apply_overrides  # noqa: PLC0415
+    from taunav.ros.core import CombinedCore  # noqa: PLC0415
+    from taunav.ros.ros1.messages import image_from_ros  # noqa: PLC0415
+    from taunav.sim.camera import camera_intrinsics  # noqa: PLC0415
+
+    ns = "/derot"
+    node = graph.node("combined", f"__ns:={ns}", "_perception/derotation:=imu",
+                      "_ros/publish_taus:=true")  # fmt: skip
+    taus = Listener(f"{ns}/tau_values", msgs.tau_values)
+    imu_pub = rospy.Publisher(f"{ns}/imu/data", Imu, queue_size=100)
+    odom_subscribed = rospy.Publisher(f"{ns}/odom", Odometry, queue_size=1)  # counts peers
+    info_pub = rospy.Publisher(f"{ns}/front/camera_info", CameraInfo, queue_size=1, latch=True)
+    camera = Camera(f"{ns}/front/image_raw")
+    k = camera_intrinsics(CameraConfig(width_px=WIDTH, height_px=HEIGHT, rate_hz=RATE_HZ))
+    info = CameraInfo(width=k.width, height=k.height, distortion_model="plumb_bob",
+                      K=[k.fx, 0.0, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0], D=[0.0] * 5)  # fmt: skip
+    try:
+        camera.wait_for_subscribers(graph)
+        # derotation=imu: the node subscribed to the IMU (the default source), not to odometry.
+        wait_until(graph, lambda: imu_pub.get_num_connections() > 0, timeout_s=30,
+                   what="the combined node's IMU subscription")  # fmt: skip
+        wait_until(graph, lambda: taus.subscriber.get_num_connections() > 0, timeout_s=30,
+                   what="the combined node's taus")  # fmt: skip
+        assert odom_subscribed.get_num_connections() == 0
+        info_pub.publish(info)
+        time.sleep(0.5)  # the latched CameraInfo reaches the node
+        images, rates = _turning(16)
+        stamps = [100.0 + j / RATE_HZ for j in range(16)]
+        # Frames 0-9 with their Imu (published first; the node's callbacks run on threads of
+        # their own, so each frame waits for the last one's answer), frames 10-15 without,
+        # 1 s later: the last sample is stale by then.
+        stamps[10:] = [s + 1.0 for s in stamps[10:]]
+        for j, (image, stamp) in enumerate(zip(images, stamps, strict=True)):
+            if j < 10:
+                imu = Imu()
+                imu.header.stamp = rospy.Time(*split_stamp(stamp))
+                imu.header.frame_id = "base_link"
+                imu.angular_velocity.z = rates[j]
+                imu_pub.publish(imu)
+                time.sleep(0.05)
+            camera.publish(_ros_image(image, stamp))
+            wait_until(graph, lambda n=j: len(taus.snapshot()) >= n, timeout_s=20,
+                       what=f"the taus of frame {j}\n{graph.logs()}")  # fmt: skip
+        wait_until(graph, lambda: len(taus.snapshot()) >= 15, timeout_s=20, what="15 taus")
+        wait_until(graph, lambda: "older than the frame" in node.log(), timeout_s=10,
+                   what="the warning about the stale yaw rate")  # fmt: skip
+        assert "yaw rate from sensor_msgs/Imu on /derot/imu/data" in node.log()
+        got = [(t.tau_fl, t.tau_l, t.tau_c, t.tau_r, t.tau_fr) for t in taus.snapshot()]
+        # The same frames and samples through the cores: with derotation, the node's taus;
+        # without, other ones while the samples came (the turn stays in the flow) and the same
+        # once they stopped (a stale rate is not used).
+        run = apply_overrides(RunConfig(), {"perception.derotation": "imu"})
+        same, plain = CombinedCore(run_config=run), CombinedCore()
+        want, without = [], []
+        for core in (same, plain):
+            core.on_camera_info(height=info.height, width=info.width, k=list(info.K), d=info.D)
+        for j, (image, stamp) in enumerate(zip(images, stamps, strict=True)):
+            if j < 10:
+                same.on_yaw_rate(stamp, rates[j])
+            msg = image_from_ros(_ros_image(image, stamp))
+            for core, out in ((same, want), (plain, without)):
+                taus_j = core.on_image(msg).taus
+                if taus_j is not None:
+                    out.append(np.float32([taus_j.tau_fl, taus_j.tau_l, taus_j.tau_c,
+                                           taus_j.tau_r, taus_j.tau_fr]))  # fmt: skip
+        np.testing.assert_allclose(np.float32(got), np.array(want), rtol=1e-5)
+        assert not np.allclose(np.float32(got[:9]), np.array(without[:9]), rtol=1e-3)
+        np.testing.assert_allclose(np.float32(got[9:]), np.array(without[9:]), rtol=1e-5)
+        assert node.alive()
+    finally:
+        taus.close()
+        for publisher in (imu_pub, odom_subscribed, info_pub, camera.publisher):
+            publisher.unregister()
+
+
+def test_the_sim_node_publishes_its_gyro_and_the_loop_closes_with_derotation(
+    graph: Ros1Graph,
+) -> None:
+    """taunav.sim as the robot (lock-step, 2 s) and the combined node with derotation=imu."""
+    from sensor_msgs.msg import Imu  # noqa: PLC0415  # with rospy
+
+    ns = "/derotloop"
+    imus = Listener(f"{ns}/imu/data", Imu)
+    images = Listener(f"{ns}/front/image_raw", Image)
+    episodes: list[dict[str, Any]] = []
+    episode = rospy.Subscriber(
+        f"{ns}/taunav/sim/episode", String, lambda m: episodes.append(json.loads(m.data))
+    )
+    combined = graph.node("combined", f"__ns:={ns}", "_perception/derotation:=imu")
+    sim = graph.node(
+        "sim", f"__ns:={ns}", "_lockstep:=true", "_sim/time_limit_s:=2.0", "_seed:=2",
+        f"_camera/width_px:={WIDTH}", f"_camera/height_px:={HEIGHT}", f"_camera/rate_hz:={RATE_HZ}",
+    )  # fmt: skip
+    try:
+        wait_until(graph, lambda: bool(episodes), timeout_s=90, what="the 2 s episode")
+    finally:
+        for listener in (imus, images):
+            listener.close()
+        episode.unregister()
+        sim.stop()
+        combined.stop()
+    assert episodes[0]["frames"] == 61
+    assert not episodes[0]["collided"]
+    got = imus.snapshot()
+    assert len(got) >= 55
+    assert got[0].header.frame_id == "base_link"
+    assert got[0].orientation_covariance[0] == -1.0
+    noise = run_config({}).sensor.gyro_noise_radps  # the default: a Jackal's MEMS gyro
+    assert got[0].angular_velocity_covariance[8] == pytest.approx(noise**2)
+    # One Imu per frame, at the frame's stamp.
+    assert {_stamp_s(m) for m in got[:40]} <= {_stamp_s(m) for m in images.snapshot()}
+    log = combined.log()
+    assert "yaw rate from sensor_msgs/Imu on /derotloop/imu/data" in log
+    assert "no yaw-rate sample" not in log

@@ -35,6 +35,8 @@ __all__ = [
     "taus_to_ros",
     "twist_stamped_to_ros",
     "twist_to_ros",
+    "yaw_rate_of_imu",
+    "yaw_rate_of_odometry",
 ]
 
 
@@ -139,3 +141,13 @@ def twist_stamped_to_ros(api: Api, data: TwistData, *, stamp_s: float) -> Any:
     msg.twist.linear.x = data.linear_x
     msg.twist.angular.z = data.angular_z
     return msg
+
+
+def yaw_rate_of_imu(msg: Any) -> tuple[float, float]:
+    """(stamp_s, yaw rate rad/s) of a sensor_msgs/Imu: ``angular_velocity.z`` (z up)."""
+    return _stamp_s(msg.header), float(msg.angular_velocity.z)
+
+
+def yaw_rate_of_odometry(msg: Any) -> tuple[float, float]:
+    """(stamp_s, yaw rate rad/s) of a nav_msgs/Odometry: ``twist.twist.angular.z``."""
+    return _stamp_s(msg.header), float(msg.twist.twist.angular.z)

@@ -7,11 +7,13 @@ of :class:`~taunav.ros.options.SimOptions` by their names (``~world``, ``~seed``
 ``~sensor/profile``, ...: the environment of ``taunav run``, lens and sensor effects included),
 and writes the values it uses back. It subscribes to ``jackal_velocity_controller/cmd_vel``
 (Twist, or TwistStamped with ``~cmd_vel_stamped``) and publishes, per frame, ``/clock``,
-``front/camera_info``, ``front/image_raw`` (mono8) and ``odom`` (nav_msgs/Odometry), all at the
-frame's simulated stamp, plus a JSON summary of each finished episode on ``taunav/sim/episode``
-(std_msgs/String, latched). Topics are relative to the node's namespace except ``/clock``.
-Pacing, command timeout and episode ends are the core's; the node's main thread runs its
-:class:`~taunav.ros.sim_core.SimLoop`.
+``front/camera_info``, ``imu/data`` (sensor_msgs/Imu: the simulated gyro's yaw rate, with
+``sensor.gyro_noise_radps`` and ``sensor.gyro_bias_radps``, for ``perception.derotation =
+imu``; before the image), ``front/image_raw`` (mono8) and ``odom`` (nav_msgs/Odometry, ground
+truth), all at the frame's simulated stamp, plus a JSON summary of each finished episode on
+``taunav/sim/episode`` (std_msgs/String, latched). Topics are relative to the node's
+namespace except ``/clock``. Pacing, command timeout and episode ends are the core's; the
+node's main thread runs its :class:`~taunav.ros.sim_core.SimLoop`.
 
 Run it with ``taunav-ros1-sim`` or ``python -m taunav.ros.ros1.nodes sim [ROS arguments]``;
 it is the only ROS 1 module that imports the simulator.
@@ -60,6 +62,7 @@ class _SimMessages:
     clock: Any
     odometry: Any
     string: Any
+    imu: Any
 
 
 def _load_sim_messages() -> _SimMessages:
@@ -67,13 +70,14 @@ def _load_sim_messages() -> _SimMessages:
         clock = importlib.import_module("rosgraph_msgs.msg").Clock
         odometry = importlib.import_module("nav_msgs.msg").Odometry
         string = importlib.import_module("std_msgs.msg").String
+        imu = importlib.import_module("sensor_msgs.msg").Imu
     except ImportError as exc:
         msg = (
             f"the simulator node needs nav_msgs, std_msgs and rosgraph_msgs ({exc}); on Debian "
             "install python3-nav-msgs (scripts/setup_ros1.sh)"
         )
         raise InputError(msg) from exc
-    return _SimMessages(clock=clock, odometry=odometry, string=string)
+    return _SimMessages(clock=clock, odometry=odometry, string=string, imu=imu)
 
 
 class SimNode:
@@ -115,6 +119,7 @@ class SimNode:
         params.publish({k: v for k, v in flat.items() if k in keys})
         self._clock = rospy.Publisher(_topic("clock"), messages.clock, queue_size=_QUEUE)
         self._info = rospy.Publisher(_topic("camera_info"), api.camera_info, queue_size=_QUEUE)
+        self._imu = rospy.Publisher(_topic("imu"), messages.imu, queue_size=_QUEUE)
         self._image = rospy.Publisher(_topic("image"), api.image, queue_size=_QUEUE)
         self._odom = rospy.Publisher(_topic("odom"), messages.odometry, queue_size=_QUEUE)
         self._episode = rospy.Publisher(
@@ -158,6 +163,7 @@ class SimNode:
             clock.clock = api.rospy.Time(*split_stamp(frame.clock_s))
             self._clock.publish(clock)
         self._info.publish(self._camera_info(frame))
+        self._imu.publish(self._imu_msg(frame))
         self._image.publish(image_to_ros(api, frame.image))
         odom = frame.odometry
         msg = messages.odometry()
@@ -172,6 +178,19 @@ class SimNode:
         self._odom.publish(msg)
         if frame.episode is not None:
             self._episode.publish(messages.string(data=frame.episode.to_json()))
+
+    def _imu_msg(self, frame: SimFrame) -> Any:
+        """The gyro as a sensor_msgs/Imu: angular_velocity.z only (the others: -1, unknown)."""
+        imu = frame.imu
+        msg = self._messages.imu()
+        set_header(self._api, msg.header, stamp_s=imu.stamp_s, frame_id=imu.frame_id)
+        msg.angular_velocity.z = imu.yaw_rate_radps
+        covariance = [0.0] * 9
+        covariance[8] = imu.noise_radps**2
+        msg.angular_velocity_covariance = covariance
+        msg.orientation_covariance = [-1.0] + [0.0] * 8
+        msg.linear_acceleration_covariance = [-1.0] + [0.0] * 8
+        return msg
 
     def _camera_info(self, frame: SimFrame) -> Any:
         info = frame.camera_info
