@@ -122,7 +122,7 @@ def test_launch_file_starts_the_maps_node_only_when_asked() -> None:
 def test_launch_file_remaps_the_default_topics_relative_to_its_namespace() -> None:
     launch = ET.parse(LAUNCH).getroot()
     remapped = {r.get("from") for r in launch.iter("remap")}
-    for key in ("image", "camera_info", "cmd_vel"):
+    for key in ("image", "camera_info", "cmd_vel", "imu", "odom"):
         assert nodes.TOPICS[key].lstrip("/") in remapped
 
 

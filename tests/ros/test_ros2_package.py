@@ -146,8 +146,11 @@ def test_launch_file_names_real_executables_nodes_and_topics() -> None:
     # The maps node is off by default; with the combined node it needs the flow published.
     assert 'DeclareLaunchArgument("maps", default_value="false")' in text
     assert '{"ros.publish_flow": True}' in text
-    for key in ("image", "camera_info", "cmd_vel"):
+    for key in ("image", "camera_info", "cmd_vel", "imu", "odom"):
         assert f'"{TOPICS[key]}"' in text  # remapped from the nodes' default topics
+    # The yaw-rate topics (perception.derotation: imu) are remapped for the nodes that read
+    # them and the simulator that publishes its gyro.
+    assert text.count("*yaw_rate]") == 4
 
 
 def test_shell_scripts_parse() -> None:

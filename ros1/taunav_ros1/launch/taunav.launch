@@ -28,6 +28,10 @@
   <arg name="image" default="front/image_raw" doc="camera image topic (sensor_msgs/Image)"/>
   <arg name="camera_info" default="front/camera_info" doc="camera info topic"/>
   <arg name="cmd_vel" default="jackal_velocity_controller/cmd_vel" doc="velocity command topic"/>
+  <arg name="imu" default="imu/data"
+       doc="yaw rate of perception/derotation: imu (sensor_msgs/Imu, ros/yaw_rate_source imu)"/>
+  <arg name="odom" default="odom"
+       doc="yaw rate of perception/derotation: imu (nav_msgs/Odometry, ros/yaw_rate_source odom)"/>
   <arg name="output" default="screen" doc="where the nodes log: screen or log"/>
 
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>
@@ -36,6 +40,8 @@
     <remap from="front/image_raw" to="$(arg image)"/>
     <remap from="front/camera_info" to="$(arg camera_info)"/>
     <remap from="jackal_velocity_controller/cmd_vel" to="$(arg cmd_vel)"/>
+    <remap from="imu/data" to="$(arg imu)"/>
+    <remap from="odom" to="$(arg odom)"/>
     <rosparam command="load" file="$(arg config)"/>
 
     <group unless="$(arg combined)">
