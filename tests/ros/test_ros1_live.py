@@ -1194,4 +1194,7 @@ def test_the_sim_node_publishes_its_gyro_and_the_loop_closes_with_derotation(
     assert {_stamp_s(m) for m in got[:40]} <= {_stamp_s(m) for m in images.snapshot()}
     log = combined.log()
     assert "yaw rate from sensor_msgs/Imu on /derotloop/imu/data" in log
-    assert "no yaw-rate sample" not in log
+    # The sim starts once the images are subscribed; the IMU's connection may come a frame or
+    # two later ("no yaw-rate sample has arrived" then), but once the samples flow every frame
+    # has a recent one.
+    assert "older than the frame" not in log

@@ -201,7 +201,9 @@ def test_the_sim_node_publishes_its_gyro_and_closes_the_loop_with_derotation(
     assert got[0].angular_velocity_covariance[8] == pytest.approx(run.sensor.gyro_noise_radps**2)
     stats = node.core.yaw_rate_stats
     # Each frame had its sample (the sim publishes the Imu before the image); the first
-    # frame has no previous one to average from and takes the latest sample.
+    # frame has no previous one to average from and takes the latest sample. The sim starts
+    # once the images are subscribed: the IMU's subscription may match a frame or two later.
     assert stats["measured"] >= 55
-    assert stats["missing"] == stats["stale"] == 0
+    assert stats["missing"] <= 3
+    assert stats["stale"] == 0
     assert status.travelled_m > 0.3  # it drove
