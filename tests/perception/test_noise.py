@@ -8,8 +8,10 @@ import cv2
 import numpy as np
 import pytest
 
+from taunav.config.perception import Derotation
 from taunav.errors import ConfigError
 from taunav.perception import FeatureTracker, TrackerConfig
+from taunav.perception.flow import significance_cells
 from taunav.perception.noise import estimate_noise_std, frame_mean_gray
 
 from .synth import texture
@@ -101,6 +103,54 @@ def test_still_texture_in_noise_is_dropped_and_moving_texture_kept() -> None:
     assert np.median(moving.vx_pxps) * (1 / 60) == pytest.approx(1.5, abs=0.05)
 
 
+def test_significance_cells_are_rings_and_sectors_round_the_centre() -> None:
+    # 752x480: centre (375.5, 239.5), ring edges 1/16, 1/8, 1/4, 1/2 of 376 px = 23.5, 47,
+    # 94, 188 px; 8 sectors of 45 degrees from +x (image y points down, so +90 deg is below).
+    cx, cy = 375.5, 239.5
+    points = np.array([
+        [cx + 10.0, cy],  # r 10: innermost ring, one cell -> 0
+        [cx - 20.0, cy + 5.0],  # r 20.6 at 166 deg: still the innermost -> 0
+        [cx + 30.0, cy],  # r 30: ring 1, sector 0 -> 1
+        [cx, cy + 100.0],  # r 100: ring 3, 90 deg = sector 2 -> 1 + 2 x 8 + 2 = 19
+        [cx - 200.0, cy],  # r 200: ring 4, 180 deg = sector 4 -> 1 + 3 x 8 + 4 = 29
+        [751.0, 0.0],  # r 445 at -32.5 deg = 327.5 deg: sector 7 -> 1 + 24 + 7 = 32
+    ])  # fmt: skip
+    cells = significance_cells(points, width_px=752, height_px=480)
+    assert cells.tolist() == [0, 0, 1, 19, 29, 32]
+
+
+def test_still_centre_beside_an_expanding_view_stays_still() -> None:
+    # A straight motion's flow is r / tau: features near the focus of expansion barely move
+    # while a side wall 60 px out moves 1 px per frame. Here the disc within 40 px of the
+    # centre is still and the rest zooms by 2 % (1.2 px at 60 px). A grid cell beside the
+    # centre held both kinds, the moving ones passed its median test and the still ones
+    # with them, each with a noise flow and so a phantom tau |p| / noise of about 1 s.
+    rng = np.random.default_rng(5)
+    scene = texture(rng, width_px=376, height_px=240, sigma_px=2.0).astype(np.float64)
+    centre = (187.5, 119.5)
+    zoom = cv2.getRotationMatrix2D(centre, 0.0, 1.02)
+    zoomed = cv2.warpAffine(scene, zoom, (376, 240), borderMode=cv2.BORDER_REFLECT)
+    yy, xx = np.mgrid[0:240, 0:376]
+    disc = np.hypot(xx - centre[0], yy - centre[1]) < 40.0
+    moved = np.where(disc, scene, zoomed)
+    inner = outer = moving_inner = moving_outer = 0
+    for _ in range(6):
+        tracker = FeatureTracker()
+        tracker.update(noisy(scene, 5.0, rng), 0.0)
+        field = tracker.update(noisy(moved, 5.0, rng), 1 / 60)
+        assert field is not None
+        radius = np.hypot(field.x_px - centre[0], field.y_px - centre[1])
+        flowing = np.hypot(field.vx_pxps, field.vy_pxps) > 0.0
+        inner += int(np.count_nonzero(radius < 25.0))
+        outer += int(np.count_nonzero(radius > 55.0))
+        moving_inner += int(np.count_nonzero(flowing & (radius < 25.0)))
+        moving_outer += int(np.count_nonzero(flowing & (radius > 55.0)))
+    assert inner >= 30
+    assert outer >= 300
+    assert moving_inner <= 0.1 * inner
+    assert moving_outer >= 0.9 * outer
+
+
 def test_exposure_compensation_removes_the_bias_of_a_gain_step() -> None:
     # The same 1 px shift with the second frame 12 % brighter (an auto-exposure step): LK,
     # which assumes constant brightness, is biased without compensation; scaled back to the
@@ -152,3 +202,71 @@ def test_thesis_mode_keeps_the_reference_behaviour() -> None:
 def test_noise_options_are_checked(key: str, value: object) -> None:
     with pytest.raises(ConfigError, match=f"TrackerConfig.{key}"):
         TrackerConfig(**{key: value})  # type: ignore[arg-type]
+
+
+def shifted_sequence(
+    scene: np.ndarray, steps_px: list[float], sigma: float, rng: np.random.Generator
+) -> list[np.ndarray]:
+    """The scene moved right by the running sum of ``steps_px``, one frame per step, in noise."""
+    frames, offset = [noisy(scene, sigma, rng)], 0.0
+    for step in steps_px:
+        offset += step
+        frames.append(noisy(shift(scene, offset), sigma, rng))
+    return frames
+
+
+def flows(config: TrackerConfig, frames: list[np.ndarray]) -> list[np.ndarray]:
+    """Per frame after the first, the vx (px/s at 60 Hz) of the moving features."""
+    tracker = FeatureTracker(config=config)
+    out = []
+    for k, frame in enumerate(frames):
+        field = tracker.update(frame, k / 60.0)
+        if field is not None:
+            out.append(field.vx_pxps[field.vx_pxps != 0.0])
+    return out
+
+
+def test_a_span_averages_the_noise_out_of_a_steady_flow() -> None:
+    # The view moves 0.2 px per frame (12 px/s at 60 Hz), as a far wall does. Per frame, LK's
+    # error at sigma 5 (about 0.04 px here) is 20 % of that; over a 0.1 s span of 6 frames the
+    # displacement is 1.2 px and the error hardly larger, so the spread of the measured
+    # velocities across features shrinks several-fold, about the true 12 px/s.
+    rng = np.random.default_rng(7)
+    scene = texture(rng, width_px=376, height_px=240, sigma_px=2.0).astype(np.float64)
+    frames = shifted_sequence(scene, [0.2] * 8, 5.0, rng)
+    per_frame = flows(TrackerConfig(flow_span_s=0.0), frames)[-1]
+    spanned = flows(TrackerConfig(), frames)[-1]  # default span 0.1 s
+    assert per_frame.size > 100
+    assert spanned.size > 100
+    assert np.median(spanned) == pytest.approx(12.0, rel=0.05)
+    assert np.std(spanned) < 0.4 * np.std(per_frame)
+
+
+def test_a_span_restarts_when_the_view_changes_its_motion() -> None:
+    # 5 frames at +0.5 px per frame (+30 px/s), then the motion reverses to -0.5 px per frame
+    # (a turn the other way): the span restarts, so the first frame after the change reads
+    # the new -30 px/s, not a mean of old and new (+20 px/s over the 6-frame span), and
+    # every later frame reads -30 px/s too, its span starting at the change.
+    rng = np.random.default_rng(8)
+    scene = texture(rng, width_px=376, height_px=240, sigma_px=2.0).astype(np.float64)
+    frames = shifted_sequence(scene, [0.5] * 5 + [-0.5] * 4, 5.0, rng)
+    tracker = FeatureTracker()
+    medians = []
+    for k, frame in enumerate(frames):
+        field = tracker.update(frame, k / 60.0)
+        if field is not None:
+            medians.append(float(np.median(field.vx_pxps)))
+    assert medians[:5] == pytest.approx([30.0] * 5, abs=1.0)
+    assert medians[5:] == pytest.approx([-30.0] * 4, abs=1.0)
+    assert tracker.stats.span_restarts == 1
+
+
+def test_derotation_keeps_the_flow_per_frame() -> None:
+    # The rotational flow removed by derotation=imu is that at the current position, so the
+    # tracker does not average over a span then: its velocities are those of span 0.
+    rng = np.random.default_rng(9)
+    scene = texture(rng, width_px=376, height_px=240, sigma_px=2.0).astype(np.float64)
+    frames = shifted_sequence(scene, [0.2] * 8, 5.0, rng)
+    imu = flows(TrackerConfig(derotation=Derotation.IMU), frames)
+    per_frame = flows(TrackerConfig(flow_span_s=0.0), frames)
+    assert all(np.array_equal(a, b) for a, b in zip(imu, per_frame, strict=True))

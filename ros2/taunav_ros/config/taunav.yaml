@@ -13,6 +13,7 @@
       fb_check: local
       fb_threshold_px: 0.5
       flow_significance: 3.0
+      flow_span_s: 0.1
       lk_min_eig_threshold: 0.0001
       max_features:
       - 250
@@ -131,6 +132,7 @@
       fb_check: local
       fb_threshold_px: 0.5
       flow_significance: 3.0
+      flow_span_s: 0.1
       lk_min_eig_threshold: 0.0001
       max_features:
       - 250

@@ -148,6 +148,20 @@ class TrackerConfig:
             eigenvalue)). Such a displacement cannot tell a far point from a still one, and the
             noise only adds to its length, so its tau would read too small: the phantom centre
             taus of a far view. 0 = off. Default 3 (a still feature passes in 1.1 % of frames).
+        flow_span_s: TRACKED: report each feature's mean velocity over up to this many seconds
+            of its track (since the view last changed how it moves), not its displacement
+            from the previous frame alone. Image noise moves the position LK finds for a
+            feature by a fraction of a pixel on each frame; over a span of k frames the true
+            displacement grows k-fold and that error hardly at all, so a slowly moving
+            feature (the far centre, an object a few metres ahead) stands out of the noise
+            and its tau is no longer shortened by it. The span restarts for every track when
+            the flow of the tracks as a whole changes by more than the noise (a turn starts
+            or ends, the robot stops): the mean is only of one steady motion, such as a
+            Sense-Perceive-Act sense phase. The mean velocity belongs to the middle of the
+            span, so a tau read from it is about the span late. Not with
+            ``derotation=imu``: the rotational flow it removes is that at a feature's current
+            position, not the mean along its span. 0 = one frame, as the thesis. Default
+            0.1 s (6 frames at 60 Hz).
         exposure_compensation: TRACKED: before LK, scale each frame to the previous frame's
             mean gray level, so that an auto-exposure change between the two (a global gain)
             is not read as motion. LK assumes constant brightness; an 8 % gain step biases
@@ -177,6 +191,7 @@ class TrackerConfig:
     noise_eig_factor: float = 3.0
     noise_fast_factor: float = 6.0
     flow_significance: float = 3.0
+    flow_span_s: float = 0.1
     exposure_compensation: bool = True
     derotation: Derotation = Derotation.NONE
 
@@ -238,6 +253,7 @@ class TrackerConfig:
             "noise_eig_factor",
             "noise_fast_factor",
             "flow_significance",
+            "flow_span_s",
         ):
             value = getattr(self, name)
             if value is None and name == "noise_std_gray":

@@ -35,7 +35,14 @@ import cv2
 import numpy as np
 import numpy.typing as npt
 
-from taunav.config.perception import Detector, FbCheck, LkParams, TrackerConfig, TrackerMode
+from taunav.config.perception import (
+    Derotation,
+    Detector,
+    FbCheck,
+    LkParams,
+    TrackerConfig,
+    TrackerMode,
+)
 from taunav.errors import ConfigError, InputError
 from taunav.perception.noise import (
     NOISE_FLOW_STD,
@@ -68,10 +75,32 @@ _DETECTOR_MARGIN_PX: Final = MappingProxyType({"orb": 32, "fast": 4, "shi-tomasi
 #: content change would itself bias LK. An auto-exposure flicker of 8 % (std of the log gain)
 #: changes the gain by more than this between 96 % of frame pairs.
 _GAIN_DEAD_BAND: Final = 5e-3
-#: Columns and rows of the cells ``flow_significance`` decides in, and the fewest features a
-#: cell needs to decide as a whole.
-_CELL_GRID: Final = (8, 6)
+#: The cells ``flow_significance`` decides in are rings round the image centre (the focus of
+#: expansion of a straight sense phase), cut into sectors: outer radii as fractions of half
+#: the image width, then the sectors of every ring but the innermost, which is one cell.
+#: Why rings, not a grid: a straight motion's flow at radius r is r / tau, so features at
+#: equal radius move alike at equal depth, while a grid cell beside the centre mixes features
+#: 15 px from it (still, at any depth, under the noise) with features 90 px out on a side
+#: wall, and the moving ones carried the still ones past the median test (the phantom
+#: centre taus of central-obstacle under ``sensor.profile=indoor``).
+_CELL_RINGS: Final = (1.0 / 16.0, 1.0 / 8.0, 1.0 / 4.0, 1.0 / 2.0)
+_CELL_SECTORS: Final = 8
+#: The fewest features a cell needs to decide as a whole.
 _MIN_CELL_FEATURES: Final = 5
+#: A sparser cell decides per feature at this times ``flow_significance``: 4 sigma at the
+#: default 3, which a still feature's Rayleigh-distributed ratio passes in 0.03 % of frames
+#: (exp(-4^2 / 2)), not the 1.1 % of 3 sigma. The rings and sectors leave more cells sparse
+#: than the grid did, and at 3 sigma a robot standing still at 188x120 saw a feature stand
+#: out every few frames.
+_SPARSE_CELL_FACTOR: Final = 4.0 / 3.0
+#: Most frames a track's mean velocity spans (``flow_span_s``), whatever the rate.
+_SPAN_FRAMES_MAX: Final = 64
+#: The tracks' flow has changed how the view moves (a turn starts or ends, the robot stops or
+#: starts) when the median over tracks of |this frame's displacement - the span's mean
+#: displacement per frame| / LK's error reaches this. Noise alone gives a median of about 1.2
+#: to 1.7 (Rayleigh, the mean adding a little), and a turn starting at 0.05 rad/s moves the
+#: default camera's whole view by 0.17 px per frame, 5 times the error at the indoor noise.
+_MOTION_CHANGE_RATIO: Final = 3.0
 #: TrackerStats fields that are not counts.
 _FLOAT_STATS: Final = frozenset({"noise_std_gray", "exposure_gain"})
 
@@ -91,6 +120,8 @@ class TrackerStats:
         dropped_outside: Tracks that left the image.
         still: Features whose displacement was within the noise of LK
             (``flow_significance``): reported with zero flow (no tau).
+        span_restarts: Frames on which the tracks' flow changed by more than the noise and
+            every track's span (``flow_span_s``) started again.
         last_features: Features in the last FlowField.
         noise_std_gray: The pixel noise sigma in use for the last frame (configured or
             measured), gray levels.
@@ -107,9 +138,68 @@ class TrackerStats:
     dropped_fb: int = 0
     dropped_outside: int = 0
     still: int = 0
+    span_restarts: int = 0
     last_features: int = 0
     noise_std_gray: float = 0.0
     exposure_gain: float = 1.0
+
+
+@dataclass(frozen=True)
+class _TrackHistory:
+    """Where the tracks were on the last frames, for their spans (``flow_span_s``).
+
+    Attributes:
+        points_px: (N, K, 2) positions of the N tracks the next frame is tracked from, in
+            their order, newest first: ``points_px[:, 0]`` is where they are now.
+        depth: (N,) entries of ``points_px`` each track has (1 = found on the newest frame).
+        stamps_s: (K,) stamps of the entries, newest first.
+        segment: Entries since the view's motion last changed (1 = it changed on the newest).
+    """
+
+    points_px: npt.NDArray[np.float64]
+    depth: npt.NDArray[np.intp]
+    stamps_s: npt.NDArray[np.float64]
+    segment: int
+
+    @classmethod
+    def empty(cls) -> _TrackHistory:
+        return cls(np.zeros((0, 0, 2)), np.zeros(0, dtype=np.intp), np.zeros(0), 0)
+
+    def advanced(
+        self, kept: npt.NDArray[np.bool_], points_px: Points, stamp_s: float
+    ) -> _TrackHistory:
+        """The history one frame on: the ``kept`` tracks, in order, lead ``points_px``."""
+        depth_max = min(self.stamps_s.size + 1, _SPAN_FRAMES_MAX)
+        n_kept = int(np.count_nonzero(kept))
+        out = np.zeros((points_px.shape[0], depth_max, 2))
+        out[:, 0] = points_px
+        out[:n_kept, 1:] = self.points_px[kept, : depth_max - 1]
+        depth = np.ones(points_px.shape[0], dtype=np.intp)
+        depth[:n_kept] = np.minimum(self.depth[kept] + 1, depth_max)
+        stamps = np.r_[stamp_s, self.stamps_s[: depth_max - 1]]
+        return _TrackHistory(out, depth, stamps, min(self.segment + 1, depth_max))
+
+    def restarted(self) -> _TrackHistory:
+        """The same history with the view's motion changed on the newest entry."""
+        return _TrackHistory(self.points_px, self.depth, self.stamps_s, 1)
+
+    def _anchor(self, since_s: float) -> npt.NDArray[np.intp]:
+        """Per track, the oldest usable entry stamped at or after ``since_s``."""
+        # 1 us of slack: stamps such as k / 60 s put the span's end a rounding error away.
+        within = int(np.count_nonzero(self.stamps_s >= since_s - 1e-6))
+        limit = max(0, min(within, self.segment) - 1)
+        return np.minimum(self.depth - 1, limit)
+
+    def back(self, since_s: float) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+        """Per track, the displacement from its anchor (see ``_anchor``) to now, and seconds."""
+        anchor = self._anchor(since_s)
+        rows = np.arange(anchor.size)
+        moved = self.points_px[:, 0] - self.points_px[rows, anchor]
+        return moved, self.stamps_s[0] - self.stamps_s[anchor] if anchor.size else np.zeros(0)
+
+    def frames_back(self, since_s: float) -> npt.NDArray[np.float64]:
+        """Per track, the frame intervals from its anchor (see ``_anchor``) to now."""
+        return self._anchor(since_s).astype(np.float64)
 
 
 def check_frame(frame: object) -> GrayImage:
@@ -189,6 +279,7 @@ class FeatureTracker:
         self._prev_pts: Points = np.empty((0, 2), dtype=np.float32)
         self._prev_stamp_s = 0.0
         self._prev_mean_gray = 0.0
+        self._history = _TrackHistory.empty()
         self._noise_std = 0.0
         n_strips = len(self._config.max_features)
         # Per strip: tracks left by its last top-up, and frames since (TRACKED re-detection);
@@ -221,6 +312,7 @@ class FeatureTracker:
         self._prev_gray = None
         self._prev_pts = np.empty((0, 2), dtype=np.float32)
         self._prev_stamp_s = 0.0
+        self._history = _TrackHistory.empty()
         self._held[:] = 0
         self._since[:] = self._config.redetect_interval_frames
 
@@ -279,6 +371,9 @@ class FeatureTracker:
         self._prev_stamp_s = stamp_s
         self._prev_mean_gray = frame_mean_gray(gray)
         self._prev_pts = self._detect_strips(gray, np.zeros((0, 2), dtype=np.float32))
+        self._history = _TrackHistory.empty().advanced(
+            np.zeros(0, dtype=bool), self._prev_pts, stamp_s
+        )
 
     @property
     def _floors(self) -> bool:
@@ -309,12 +404,20 @@ class FeatureTracker:
     def _advance(self, prev: GrayImage, gray: GrayImage, stamp_s: float, dt_s: float) -> FlowField:
         p0 = self._prev_pts
         tracked, mean = self._compensated(gray)
-        p1, ok, still = self._track(prev, tracked, p0)
+        p1, ok, eig = self._track(prev, tracked, p0)
+        moved_px, elapsed_s, frames = self._span(p0, p1, ok, eig, stamp_s)
+        still = np.zeros(ok.shape, dtype=bool)
+        if eig is not None and self._noise_std > 0.0 and ok.any():
+            significance = self._config.flow_significance
+            spread_px = self._flow_sigma_px(eig) * np.sqrt(frames)
+            still = ok & ~self._significant(p0, moved_px, spread_px, significance, ok=ok,
+                                            shape=gray.shape)  # fmt: skip
+            self._stats["still"] += int(np.count_nonzero(still))
         self._measure(gray)
         self._prev_mean_gray = mean
         height, width = gray.shape
         p1_ok = p1[ok].astype(np.float64)
-        velocity = (p1_ok - p0[ok].astype(np.float64)) / dt_s
+        velocity = moved_px[ok] / elapsed_s[ok, None]
         # A still feature is reported with zero flow: it gives no tau (zero flow has none),
         # but it is seen, so a robot standing in front of texture is not blind. Its track
         # goes on from where LK found it: holding it at p0 would add up the true motion of
@@ -332,8 +435,10 @@ class FeatureTracker:
         )
         if self._config.mode is TrackerMode.THESIS:
             self._prev_pts = self._detect_strips(gray, None)
+            ok = np.zeros(ok.shape, dtype=bool)
         else:
             self._prev_pts = self._detect_strips(gray, np.ascontiguousarray(p1[ok]))
+        self._history = self._history.advanced(ok, self._prev_pts, stamp_s)
         self._prev_gray = gray
         self._prev_stamp_s = stamp_s
         self._stats["flows"] += 1
@@ -390,11 +495,10 @@ class FeatureTracker:
 
     def _track(
         self, prev: GrayImage, cur: GrayImage, p0: Points
-    ) -> tuple[Points, npt.NDArray[np.bool_], npt.NDArray[np.bool_]]:
-        """Tracked points, which are good, and which of the good are still (their flow noise)."""
+    ) -> tuple[Points, npt.NDArray[np.bool_], npt.NDArray[np.float32] | None]:
+        """Tracked points, which are good, and (``flow_significance``) LK's minimum eigenvalues."""
         if p0.shape[0] == 0 or min(cur.shape) < 2:
-            empty = np.zeros(0, dtype=bool)
-            return np.empty((0, 2), dtype=np.float32), empty, empty
+            return np.empty((0, 2), dtype=np.float32), np.zeros(0, dtype=bool), None
         significance = self._config.flow_significance if self._floors else 0.0
         p1, ok, eig = self._lk(prev, cur, p0, min_eig=significance > 0.0)
         self._stats["dropped_status"] += int(np.count_nonzero(~ok))
@@ -416,17 +520,65 @@ class FeatureTracker:
         )
         self._stats["dropped_outside"] += int(np.count_nonzero(ok & ~inside))
         ok &= inside
-        still = np.zeros(ok.shape, dtype=bool)
-        if eig is not None and self._noise_std > 0.0 and ok.any():
-            still = ok & ~self._significant(p0, p1 - p0, eig, significance, ok=ok, shape=cur.shape)
-            self._stats["still"] += int(np.count_nonzero(still))
-        return p1, ok, still
+        return p1, ok, eig
+
+    def _flow_sigma_px(self, eig: npt.NDArray[np.float32]) -> npt.NDArray[np.float64]:
+        """LK's error per axis of each window over one frame, pixels (NOISE_FLOW_STD)."""
+        sigma_n = self._noise_std
+        signal = np.maximum(eig.astype(np.float64) - NOISE_MIN_EIG_PER_GRAY2 * sigma_n**2, 1e-12)
+        return np.asarray(NOISE_FLOW_STD * sigma_n / np.sqrt(signal))
+
+    def _span(
+        self,
+        p0: Points,
+        p1: Points,
+        ok: npt.NDArray[np.bool_],
+        eig: npt.NDArray[np.float32] | None,
+        stamp_s: float,
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+        """Each track's displacement over its span (``flow_span_s``), the span's seconds, frames.
+
+        The span of a track reaches back ``flow_span_s`` (at most ``_SPAN_FRAMES_MAX``
+        frames), to where the track was found, or to the last change of the view's motion,
+        whichever is latest. The change is tested here: the median over tracks of this
+        frame's displacement less the mean displacement per frame of the span that ended at
+        the previous frame, over LK's error (``_MOTION_CHANGE_RATIO``).
+        """
+        history = self._history
+        moved = p1.astype(np.float64) - p0.astype(np.float64)
+        dt_s = stamp_s - self._prev_stamp_s
+        # Derotation predicts the rotational flow at a feature's current position, and a
+        # span's mean is the flow along the stretch behind it: at 0.6 rad/s that leaves 5 %
+        # of the rotation in. So spans are for straight sensing (derotation off) only.
+        span_s = self._config.flow_span_s
+        if (
+            self._config.mode is not TrackerMode.TRACKED
+            or self._config.derotation is not Derotation.NONE
+        ):
+            span_s = 0.0
+        one = (moved, np.full(p0.shape[0], dt_s), np.ones(p0.shape[0]))
+        if span_s <= 0.0 or history.points_px.shape[0] != p0.shape[0] or p0.shape[0] == 0:
+            return one
+        if eig is not None and self._noise_std > 0.0:
+            back, back_s = history.back(history.stamps_s[0] - span_s)
+            steady = ok & (back_s > 0.0)
+            if np.count_nonzero(steady) >= _MIN_CELL_FEATURES:
+                rate = back[steady] / back_s[steady, None] * dt_s
+                error = self._flow_sigma_px(eig[steady])
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    change = np.hypot(*(moved[steady] - rate).T) / error
+                if not np.median(change) < _MOTION_CHANGE_RATIO:
+                    self._history = history = history.restarted()
+                    self._stats["span_restarts"] += 1
+        back, back_s = history.back(stamp_s - span_s)
+        frames = history.frames_back(stamp_s - span_s)
+        return moved + back, dt_s + back_s, frames + 1.0
 
     def _significant(  # the track arrays of one frame
         self,
         p0: Points,
-        moved_px: Points,
-        eig: npt.NDArray[np.float32],
+        moved_px: npt.NDArray[np.float64],
+        spread_px: npt.NDArray[np.float64],
         significance: float,
         *,
         ok: npt.NDArray[np.bool_],
@@ -437,39 +589,36 @@ class FeatureTracker:
         LK's error per axis at a window of noise sigma_n is NOISE_FLOW_STD x sigma_n /
         sqrt(lambda), with lambda the window's minimum eigenvalue less what the noise itself
         adds to it (:mod:`taunav.perception.noise`); a still feature's displacement over that
-        is Rayleigh-distributed (median 1.18).
+        is Rayleigh-distributed (median 1.18). Over a span of k frames (``flow_span_s``) the
+        error is taken as sqrt(k) times that (``spread_px``): a random walk, the most the
+        frame-to-frame errors can add up to.
 
-        The decision is made per cell of a coarse grid, not per feature: keeping only the
+        The decision is made per cell, not per feature: keeping only the
         features whose own displacement passes would keep those the noise lengthened, and
         bias the taus of a slowly moving part of the view low, which is the very error to
         avoid. A cell keeps all its features when the median ratio displacement / sigma
         reaches ``significance`` x 2 / 3 (2 at the default 3: pure noise gets there in
         fewer than 1 % of cells of 10 features), and drops them all otherwise; a cell with
-        fewer than ``_MIN_CELL_FEATURES`` features decides per feature at ``significance``
-        (a still feature passes 3 sigma in 1.1 % of frames).
+        fewer than ``_MIN_CELL_FEATURES`` features takes the median of its whole ring, and a
+        ring that sparse decides per feature at ``significance`` x ``_SPARSE_CELL_FACTOR`` (a
+        still feature passes 4 sigma in 0.03 % of frames). The cells are sectors of rings
+        round the image centre (:func:`significance_cells`).
         """
-        sigma_n = self._noise_std
-        signal = np.maximum(eig.astype(np.float64) - NOISE_MIN_EIG_PER_GRAY2 * sigma_n**2, 1e-12)
-        sigma_px = NOISE_FLOW_STD * sigma_n / np.sqrt(signal)
-        ratio = np.hypot(moved_px[:, 0], moved_px[:, 1]) / sigma_px
-        keep = ratio >= significance
+        ratio = np.hypot(moved_px[:, 0], moved_px[:, 1]) / spread_px
+        keep = np.zeros(ratio.shape, dtype=bool)
         height, width = shape[:2]
-        cols = np.clip((p0[:, 0] * _CELL_GRID[0] / width).astype(np.intp), 0, _CELL_GRID[0] - 1)
-        rows = np.clip((p0[:, 1] * _CELL_GRID[1] / height).astype(np.intp), 0, _CELL_GRID[1] - 1)
-        # Each cell's median ratio at once: the good features sorted by cell, then by ratio.
         index = np.flatnonzero(ok)
-        cell = (rows * _CELL_GRID[0] + cols)[index]
-        order = np.lexsort((ratio[index], cell))
-        cell, sorted_ratio = cell[order], ratio[index][order]
-        starts = np.flatnonzero(np.r_[True, cell[1:] != cell[:-1]])
-        counts = np.diff(np.r_[starts, cell.size])
-        median = 0.5 * (
-            sorted_ratio[starts + (counts - 1) // 2] + sorted_ratio[starts + counts // 2]
-        )
-        group = np.repeat(np.arange(starts.size), counts)
-        whole = counts[group] >= _MIN_CELL_FEATURES
-        passes = median[group] >= significance * 2.0 / 3.0
-        keep[index[order]] = np.where(whole, passes, sorted_ratio >= significance)
+        cell = significance_cells(p0, width_px=width, height_px=height)[index]
+        # A sparse sector is judged with the rest of its ring (same radius, so alike flow at
+        # alike depth); a sparse ring's features one by one.
+        ring = np.where(cell == 0, 0, (cell - 1) // _CELL_SECTORS + 1)
+        cell_median, cell_count = _group_medians(cell, ratio[index])
+        ring_median, ring_count = _group_medians(ring, ratio[index])
+        median = np.where(cell_count >= _MIN_CELL_FEATURES, cell_median, ring_median)
+        whole = (cell_count >= _MIN_CELL_FEATURES) | (ring_count >= _MIN_CELL_FEATURES)
+        passes = median >= significance * 2.0 / 3.0
+        alone = ratio[index] >= significance * _SPARSE_CELL_FACTOR
+        keep[index] = np.where(whole, passes, alone)
         return np.asarray(keep)
 
     def _detect_strips(self, gray: GrayImage, tracks: Points | None) -> Points:
@@ -596,3 +745,46 @@ class FeatureTracker:
         points = np.asarray(cv2.KeyPoint.convert(keypoints), dtype=np.float32).reshape(-1, 2)
         score = np.fromiter((k.response for k in keypoints), dtype=np.float64, count=len(keypoints))
         return points, score
+
+
+def _group_medians(
+    keys: npt.NDArray[np.intp], values: npt.NDArray[np.float64]
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.intp]]:
+    """Per element, the median of ``values`` over the elements of its key, and their count."""
+    if keys.size == 0:
+        return np.zeros(0), np.zeros(0, dtype=np.intp)
+    order = np.lexsort((values, keys))
+    sorted_keys, sorted_values = keys[order], values[order]
+    starts = np.flatnonzero(np.r_[True, sorted_keys[1:] != sorted_keys[:-1]])
+    counts = np.diff(np.r_[starts, sorted_keys.size])
+    medians = 0.5 * (
+        sorted_values[starts + (counts - 1) // 2] + sorted_values[starts + counts // 2]
+    )
+    group = np.repeat(np.arange(starts.size), counts)
+    median_out = np.empty(keys.size)
+    count_out = np.empty(keys.size, dtype=np.intp)
+    median_out[order] = medians[group]
+    count_out[order] = counts[group]
+    return median_out, count_out
+
+
+def significance_cells(points_px: Points, *, width_px: int, height_px: int) -> npt.NDArray[np.intp]:
+    """The cell of each point for ``flow_significance``: a ring round the centre and a sector.
+
+    Args:
+        points_px: (N, 2) positions, OpenCV pixels.
+        width_px: Image width.
+        height_px: Image height.
+
+    Returns:
+        (N,) cell index: 0 for the innermost ring (radius below ``_CELL_RINGS[0]`` x half the
+        width from ``((W - 1) / 2, (H - 1) / 2)``), then ``1 + (ring - 1) x _CELL_SECTORS +
+        sector``, sectors counted from the +x axis in steps of 360 / ``_CELL_SECTORS`` degrees.
+    """
+    dx = points_px[:, 0].astype(np.float64) - (width_px - 1) / 2.0
+    dy = points_px[:, 1].astype(np.float64) - (height_px - 1) / 2.0
+    edges = np.asarray(_CELL_RINGS) * (width_px / 2.0)
+    ring = np.searchsorted(edges, np.hypot(dx, dy), side="right")
+    turns = (np.arctan2(dy, dx) / (2.0 * np.pi)) % 1.0
+    sector = np.minimum((turns * _CELL_SECTORS).astype(np.intp), _CELL_SECTORS - 1)
+    return np.where(ring == 0, 0, 1 + (ring - 1) * _CELL_SECTORS + sector).astype(np.intp)
