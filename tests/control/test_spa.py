@@ -140,8 +140,10 @@ def test_pooling_only_during_sense_and_reset_between_phases() -> None:
     times = stamps(39 * 3)
     out = drive(ctrl, times)
     # The field on a sense phase's first frame measured motion under the act command:
-    # dropped. The 23 following sense frames and the perceive frame are pooled: 24.
-    assert pool.n_at_result == [24, 24, 24]
+    # dropped. So are the fields of the default settle time, 0.05 s: a field at t is pooled
+    # when t - 1/60 >= t_sense + 0.05, i.e. from the sense phase's fourth frame on. Of the
+    # 24 sense frames and the perceive frame 21 are pooled.
+    assert pool.n_at_result == [21, 21, 21]
     sense_or_perceive = {
         t for t, o in zip(times, out, strict=True) if o.phase is Phase.SENSE or o.perceived
     }

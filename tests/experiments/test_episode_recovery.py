@@ -82,12 +82,14 @@ def test_sensor_noise_in_the_straight_corridor_no_longer_deadlocks(seed: int) ->
 
 
 #: The tracker before its noise measures (docs/perception.md): no noise floors, no flow
-#: significance, no exposure compensation.
+#: significance, no exposure compensation, flow per frame; and no settle time.
 OLD_PERCEPTION = {
     "perception.noise_eig_factor": 0.0,
     "perception.noise_fast_factor": 0.0,
     "perception.flow_significance": 0.0,
     "perception.exposure_compensation": False,
+    "perception.flow_span_s": 0.0,
+    "spa.settle_s": 0.0,
 }
 #: The controller without its recovery and plausibility test.
 NO_RECOVERY = {"recovery.enabled": False, "recovery.confirm_count": 1, "sim.time_limit_s": 30.0}

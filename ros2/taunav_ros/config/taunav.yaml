@@ -54,7 +54,7 @@
       continuous_window_s: 0.1
       enabled: true
       min_frames: 1
-      settle_s: 0.0
+      settle_s: 0.05
     laws:
       c_max_s: 20.0
       c_min_s: 0.3
@@ -162,7 +162,7 @@
       continuous_window_s: 0.1
       enabled: true
       min_frames: 1
-      settle_s: 0.0
+      settle_s: 0.05
     laws:
       c_max_s: 20.0
       c_min_s: 0.3

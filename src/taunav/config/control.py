@@ -130,6 +130,13 @@ class SpaConfig:
         settle_s: Seconds at the start of each sense phase whose flow is not pooled, >= 0 and
             < alpha_s: residual rotation after the act phase corrupts the first taus (5.2).
             A frame whose flow interval reaches back into the act phase is never pooled.
+            Default 0.05 s: a robot limited to 25 rad/s^2 (``robot.max_yaw_accel_radps2``)
+            still turns for 0.04 s after a 1 rad/s act phase, and a frame exposed while it
+            turns is blurred too. Its flow (100 px/s of rotation at the centre of the default
+            camera after a 0.7 rad/s act phase) read as centre taus of 0.07-0.7 s; under image
+            noise, with the far view's own flow within the noise, those were all the centre
+            had, and bridge turned off its path at phantom obstacles. 0 = pool from the first
+            field inside the sense phase, as before.
         min_frames: Fewest pooled flow fields for a perceive step to trust its taus; fewer
             and every region counts as missing. Integer >= 1.
         continuous_window_s: Continuous mode: length of the sliding window of flow fields
@@ -139,7 +146,7 @@ class SpaConfig:
     alpha_s: float = 0.4
     beta_s: float = 0.25
     enabled: bool = True
-    settle_s: float = 0.0
+    settle_s: float = 0.05
     min_frames: int = 1
     continuous_window_s: float = 0.1
 

@@ -121,7 +121,8 @@ class TrackerStats:
         still: Features whose displacement was within the noise of LK
             (``flow_significance``): reported with zero flow (no tau).
         span_restarts: Frames on which the tracks' flow changed by more than the noise and
-            every track's span (``flow_span_s``) started again.
+            every track's span (``flow_span_s``) started again (without a noise model, on
+            clean images, the span is one frame and this stays 0).
         last_features: Features in the last FlowField.
         noise_std_gray: The pixel noise sigma in use for the last frame (configured or
             measured), gray levels.
@@ -559,17 +560,25 @@ class FeatureTracker:
         one = (moved, np.full(p0.shape[0], dt_s), np.ones(p0.shape[0]))
         if span_s <= 0.0 or history.points_px.shape[0] != p0.shape[0] or p0.shape[0] == 0:
             return one
-        if eig is not None and self._noise_std > 0.0:
+        # Without the noise model (clean images measure sigma 0; flow_significance 0 asks LK
+        # for no eigenvalues) a change cannot be told from the noise: one frame, as before.
+        forced = eig is None or not self._noise_std > 0.0
+        changed = forced
+        if not forced and eig is not None:
             back, back_s = history.back(history.stamps_s[0] - span_s)
             steady = ok & (back_s > 0.0)
-            if np.count_nonzero(steady) >= _MIN_CELL_FEATURES:
+            # Even one track decides: a still one passes 3 sigma in 1.1 % of frames, which
+            # only shortens a span, while a turn missed would be averaged into the next
+            # sense phase.
+            if steady.any():
                 rate = back[steady] / back_s[steady, None] * dt_s
                 error = self._flow_sigma_px(eig[steady])
                 with np.errstate(divide="ignore", invalid="ignore"):
                     change = np.hypot(*(moved[steady] - rate).T) / error
-                if not np.median(change) < _MOTION_CHANGE_RATIO:
-                    self._history = history = history.restarted()
-                    self._stats["span_restarts"] += 1
+                changed = not np.median(change) < _MOTION_CHANGE_RATIO
+        if changed:
+            self._history = history = history.restarted()
+            self._stats["span_restarts"] += int(not forced)
         back, back_s = history.back(stamp_s - span_s)
         frames = history.frames_back(stamp_s - span_s)
         return moved + back, dt_s + back_s, frames + 1.0

@@ -122,7 +122,8 @@ def test_random_sampling_is_seeded_and_crossed_with_the_grid() -> None:
 
 @settings(max_examples=25, deadline=None)
 @given(
-    alphas=st.lists(st.floats(0.05, 2.0), min_size=1, max_size=4, unique=True),
+    # alpha_s must exceed spa.settle_s (default 0.05 s).
+    alphas=st.lists(st.floats(0.06, 2.0), min_size=1, max_size=4, unique=True),
     speeds=st.lists(st.floats(0.1, 1.5), min_size=1, max_size=3, unique=True),
     seeds=st.integers(1, 4),
 )

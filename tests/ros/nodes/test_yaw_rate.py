@@ -193,7 +193,11 @@ def test_without_derotation_samples_change_nothing() -> None:
 
 
 def combined(derotation: str, log: Log) -> CombinedCore:
-    run = apply_overrides(RunConfig(), {"perception.derotation": derotation})
+    # Flow per frame in all three: with derotation=imu the tracker never averages over a
+    # span (perception.flow_span_s), so "missing" is compared with "off" on equal terms.
+    run = apply_overrides(
+        RunConfig(), {"perception.derotation": derotation, "perception.flow_span_s": 0.0}
+    )
     core = CombinedCore(run_config=run, log=log)
     core.set_intrinsics(CameraIntrinsics(width=188, height=120, fx=90.0, fy=90.0, cx=93.5,
                                          cy=59.5))  # fmt: skip
