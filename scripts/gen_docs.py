@@ -112,9 +112,9 @@ _COMMAND_NOTES: dict[str, tuple[str, tuple[str, ...]]] = {
     "suite": (
         (
             "Runs every world (default: every bundled navigation world, all but "
-            "`ttt-single-feature`) with seeds 0 to N-1, prints one table row per world and writes "
-            "`suite.json` to the output folder ([metrics.md](metrics.md)). The configuration is "
-            "validated once before any episode starts."
+            "`ttt-single-feature` and `loop`) with seeds 0 to N-1, prints one table row per "
+            "world and writes `suite.json` to the output folder ([metrics.md](metrics.md)). "
+            "The configuration is validated once before any episode starts."
         ),
         (
             "taunav suite --seeds 10 --jobs 2",

@@ -16,13 +16,14 @@ import pytest
 
 from taunav.experiments.episode import run_config, run_episode
 from taunav.experiments.families import BendFamily, CorridorFamily
-from taunav.sim.world import bundled_world_ids, load_world, world_from_dict, world_to_dict
+from taunav.experiments.suite import navigation_world_ids
+from taunav.sim.world import load_world, world_from_dict, world_to_dict
 
 if TYPE_CHECKING:
     from taunav.sim.world import World
 
 HALF_RES = {"camera.width_px": 376, "camera.height_px": 240, "camera.rate_hz": 30.0}
-NAVIGATION = sorted(set(bundled_world_ids()) - {"ttt-single-feature"})
+NAVIGATION = sorted(navigation_world_ids())
 
 
 def _box_world(*, x_m: float, size_m: float) -> World:

@@ -44,9 +44,11 @@ def _numbers(value: Any) -> list[float]:
 
 
 def test_the_thirteen_navigation_worlds_are_all_here() -> None:
-    # 14 bundled files, one of which (the TTT study's single-feature corridor) is no
-    # navigation task: a world added or removed should be seen here.
-    assert len(bundled_world_ids()) == 14
+    # 15 bundled files, two of which are no navigation task (the TTT study's single-feature
+    # corridor, and the soak's ring without a goal): a world added or removed should be seen
+    # here.
+    assert len(bundled_world_ids()) == 15
+    assert {"ttt-single-feature", "loop"} == NON_NAVIGATION_WORLDS
     assert set(bundled_world_ids()) - set(navigation_world_ids()) == NON_NAVIGATION_WORLDS
     assert len(navigation_world_ids()) == 13
 

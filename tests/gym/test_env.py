@@ -31,7 +31,8 @@ def small(**extra: object) -> dict[str, object]:
 
 def test_every_bundled_world_is_registered() -> None:
     ids = {f"taunav/{world}-v0" for world in bundled_world_ids()}
-    assert len(ids) == 14
+    assert len(ids) == 15
+    assert "taunav/loop-v0" in ids  # the soak ring, a world without a goal, too
     assert ids <= set(gymnasium.registry)
     assert set(taunav.gym.register_envs()) == ids
     spec = gymnasium.spec("taunav/corridor-v0")

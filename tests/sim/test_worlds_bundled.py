@@ -28,14 +28,15 @@ from taunav.sim.world import (
     world_clearance_m,
 )
 
-#: DESIGN.md section 4, "Bundled world ids (contract)".
+#: DESIGN.md section 4, "Bundled world ids (contract)", and the soak runs' ring (issue #14).
 DESIGN_IDS = {
     "corridor", "avenue", "small-turns", "l-turn", "bridge", "single-wall", "complex",
     "complex-realistic", "lab-corridor", "lab-turn", "lab-single-wall", "lab-u-turn",
-    "central-obstacle", "ttt-single-feature",
+    "central-obstacle", "ttt-single-feature", "loop",
 }  # fmt: skip
 MINE = sorted(DESIGN_IDS - {"corridor"})  # corridor.yaml has its own tests
-NAVIGATION = sorted(DESIGN_IDS - {"ttt-single-feature"})
+NAVIGATION = sorted(DESIGN_IDS - {"ttt-single-feature", "loop"})
+GOALS = sorted(DESIGN_IDS - {"loop"})  # the ring has none: its episodes end at the time limit
 LENGTH_M, WIDTH_M = 0.51, 0.43  # Jackal footprint (DESIGN.md section 5)
 HALF_WIDTH_M = WIDTH_M / 2.0
 
@@ -53,6 +54,9 @@ def test_ids_are_exactly_the_design_list() -> None:
 def test_loads_with_name_and_figure(worlds, world_id: str) -> None:
     world = worlds[world_id]
     assert world.name == world_id
+    if world_id == "loop":  # not from the thesis: it says what it is for
+        assert "soak" in world.description
+        return
     # Each names the thesis figure it reproduces.
     assert re.search(r"\bfigs?\. \d", world.description), world.description
 
@@ -80,7 +84,7 @@ def _distance_to_polyline(point: np.ndarray, line: np.ndarray) -> float:
     return float(np.min(np.hypot(*(a + t[:, None] * (b - a) - point).T)))
 
 
-@pytest.mark.parametrize("world_id", sorted(DESIGN_IDS))
+@pytest.mark.parametrize("world_id", GOALS)
 def test_goal_centreline_and_time_limit(worlds, world_id: str) -> None:
     world = worlds[world_id]
     assert world.goal is not None
@@ -103,7 +107,7 @@ def test_goal_centreline_and_time_limit(worlds, world_id: str) -> None:
     assert world.time_limit_s >= 2.0 * length_m / 0.5
 
 
-@pytest.mark.parametrize("world_id", NAVIGATION)
+@pytest.mark.parametrize("world_id", [*NAVIGATION, "loop"])
 def test_centreline_is_drivable(worlds, world_id: str) -> None:
     world = worlds[world_id]
     line = np.asarray(world.centreline)
@@ -189,6 +193,25 @@ def test_l_turn_matches_corridor_l_world(worlds) -> None:
 def test_single_wall_has_one_wall(worlds) -> None:
     assert len(worlds["single-wall"].walls) == 1
     assert len(worlds["lab-single-wall"].walls) == 1
+
+
+def test_loop_is_a_closed_ring_2_8_m_wide_without_a_goal(worlds: dict[str, World]) -> None:
+    world = worlds["loop"]
+    assert world.goal is None
+    assert world.time_limit_s == 3600.0  # benchmarks/soak.py's default hour
+    line = np.asarray(world.centreline)
+    assert line[0].tolist() == line[-1].tolist() == [world.start.x_m, world.start.y_m]
+    # The outer wall (16 m x 12 m) and the inner block (10.4 m x 6.4 m) are the centreline's
+    # rectangle (13.2 m x 9.2 m, all three centred on the origin) offset by 1.4 m out and in:
+    # on the straights both walls are 1.4 m away, at the corners the outer ones (the inner
+    # corner is 1.4 * sqrt(2) m off), so every centreline point is exactly 1.4 m from the
+    # nearest surface.
+    points = np.vstack([np.linspace(a, b, 50) for a, b in itertools.pairwise(line)])
+    np.testing.assert_allclose(world_clearance_m(world, points), 1.4, atol=1e-9)
+    # The ring goes round the origin, where benchmarks/soak.py counts laps: the centreline
+    # turns through one full turn about it.
+    angles = np.unwrap(np.arctan2(points[:, 1], points[:, 0]))
+    assert angles[-1] - angles[0] == pytest.approx(2.0 * math.pi)
 
 
 def test_lab_u_turn_turns_twice(worlds) -> None:

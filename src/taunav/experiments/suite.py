@@ -31,8 +31,9 @@ __all__ = [
     "write_suite_json",
 ]
 
-#: Bundled worlds that serve a study, not navigation (the TTT study's single-feature corridor).
-NON_NAVIGATION_WORLDS = frozenset({"ttt-single-feature"})
+#: Bundled worlds that serve a study, not navigation: the TTT study's single-feature corridor
+#: and the soak runs' ring (``loop``: no goal, an hour's time limit; benchmarks/soak.py).
+NON_NAVIGATION_WORLDS = frozenset({"ttt-single-feature", "loop"})
 
 
 def navigation_world_ids() -> tuple[str, ...]:
