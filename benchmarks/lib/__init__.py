@@ -9,6 +9,7 @@
   tau (eq. 3.2), pooled per sense phase.
 - :mod:`lib.kernels`: the OpenCV calls of a tracker, recorded with their arguments and replayed
   without the Python around them (the floor).
+- :mod:`lib.soak`: the soak's summaries: memory growth, intervals between commands, laps.
 """
 
-__all__ = ["accuracy", "kernels", "machine", "sequences"]
+__all__ = ["accuracy", "kernels", "machine", "sequences", "soak"]
