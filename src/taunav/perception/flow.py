@@ -167,10 +167,15 @@ class _TrackHistory:
         return cls(np.zeros((0, 0, 2)), np.zeros(0, dtype=np.intp), np.zeros(0), 0)
 
     def advanced(
-        self, kept: npt.NDArray[np.bool_], points_px: Points, stamp_s: float
+        self, kept: npt.NDArray[np.bool_], points_px: Points, stamp_s: float, *, span_s: float
     ) -> _TrackHistory:
-        """The history one frame on: the ``kept`` tracks, in order, lead ``points_px``."""
-        depth_max = min(self.stamps_s.size + 1, _SPAN_FRAMES_MAX)
+        """The history one frame on: the ``kept`` tracks, in order, lead ``points_px``.
+
+        Only the entries a span of ``span_s`` from the next frame can reach are kept (7 at
+        0.1 s and 60 Hz), so the copy made on every frame stays small.
+        """
+        reach = int(np.count_nonzero(self.stamps_s >= stamp_s - span_s - 1e-6))
+        depth_max = min(reach + 1, self.stamps_s.size + 1, _SPAN_FRAMES_MAX)
         n_kept = int(np.count_nonzero(kept))
         out = np.zeros((points_px.shape[0], depth_max, 2))
         out[:, 0] = points_px
@@ -373,7 +378,7 @@ class FeatureTracker:
         self._prev_mean_gray = frame_mean_gray(gray)
         self._prev_pts = self._detect_strips(gray, np.zeros((0, 2), dtype=np.float32))
         self._history = _TrackHistory.empty().advanced(
-            np.zeros(0, dtype=bool), self._prev_pts, stamp_s
+            np.zeros(0, dtype=bool), self._prev_pts, stamp_s, span_s=self._span_s
         )
 
     @property
@@ -439,7 +444,7 @@ class FeatureTracker:
             ok = np.zeros(ok.shape, dtype=bool)
         else:
             self._prev_pts = self._detect_strips(gray, np.ascontiguousarray(p1[ok]))
-        self._history = self._history.advanced(ok, self._prev_pts, stamp_s)
+        self._history = self._history.advanced(ok, self._prev_pts, stamp_s, span_s=self._span_s)
         self._prev_gray = gray
         self._prev_stamp_s = stamp_s
         self._stats["flows"] += 1
@@ -529,6 +534,18 @@ class FeatureTracker:
         signal = np.maximum(eig.astype(np.float64) - NOISE_MIN_EIG_PER_GRAY2 * sigma_n**2, 1e-12)
         return np.asarray(NOISE_FLOW_STD * sigma_n / np.sqrt(signal))
 
+    @property
+    def _span_s(self) -> float:
+        """The span in use (``flow_span_s``): 0 in THESIS mode and with derotation."""
+        # Derotation predicts the rotational flow at a feature's current position, and a
+        # span's mean is the flow along the stretch behind it: at 0.6 rad/s that leaves 5 %
+        # of the rotation in. So spans are for straight sensing (derotation off) only.
+        if self._config.mode is not TrackerMode.TRACKED:
+            return 0.0
+        if self._config.derotation is not Derotation.NONE:
+            return 0.0
+        return self._config.flow_span_s
+
     def _span(
         self,
         p0: Points,
@@ -548,15 +565,7 @@ class FeatureTracker:
         history = self._history
         moved = p1.astype(np.float64) - p0.astype(np.float64)
         dt_s = stamp_s - self._prev_stamp_s
-        # Derotation predicts the rotational flow at a feature's current position, and a
-        # span's mean is the flow along the stretch behind it: at 0.6 rad/s that leaves 5 %
-        # of the rotation in. So spans are for straight sensing (derotation off) only.
-        span_s = self._config.flow_span_s
-        if (
-            self._config.mode is not TrackerMode.TRACKED
-            or self._config.derotation is not Derotation.NONE
-        ):
-            span_s = 0.0
+        span_s = self._span_s
         one = (moved, np.full(p0.shape[0], dt_s), np.ones(p0.shape[0]))
         if span_s <= 0.0 or history.points_px.shape[0] != p0.shape[0] or p0.shape[0] == 0:
             return one
