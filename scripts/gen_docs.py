@@ -2,9 +2,10 @@
 
 - docs/cli.md: every command, argument and option of ``taunav``, read from the argparse parsers
   that ``taunav.cli.build_parser`` builds, plus the exit statuses and examples below.
-- docs/config.md: every dotted key of ``taunav.config.RunConfig`` with its type,
-  default and description, by walking the dataclass tree; descriptions come from the
-  "Attributes:" section (Google style) of each configuration class's docstring.
+- docs/config.md: every dotted key of ``taunav.config.RunConfig`` with its type, range,
+  default and description, by walking the dataclass tree; ranges and descriptions come from
+  the schema of each section (``taunav.config.section``: the ``Field`` constraints and the
+  docstring under each field), the text before the fields from the class's docstring.
 
 Usage::
 
@@ -31,6 +32,7 @@ from typing import Any
 
 from taunav.cli import COMMANDS, build_parser
 from taunav.config import RunConfig, config_keys
+from taunav.config.section import field_description, field_range, is_section, section_fields
 
 ROOT = Path(__file__).resolve().parent.parent
 CLI_DOC = "docs/cli.md"
@@ -388,6 +390,13 @@ def render_cli() -> str:
 # --------------------------------------------------------------------------------- docs/config
 
 
+def _field_docs(cls: type) -> dict[str, str]:
+    """{field: its description} of a section, from its schema (the docstring under each field)."""
+    if not is_section(cls):  # not yet migrated
+        return _split_docstring(cls)[1]
+    return {name: _markdown(field_description(cls, name)) for name in section_fields(cls)}
+
+
 def _split_docstring(cls: type) -> tuple[str, dict[str, str]]:
     """(description before "Attributes:", {field: its text}) of a Google-style docstring."""
     doc = inspect.getdoc(cls) or ""
@@ -434,6 +443,19 @@ def _type_text(hint: Any) -> str:  # noqa: PLR0911  # one return per kind of typ
     return str(getattr(hint, "__name__", hint))
 
 
+def _with_range(type_text: str, range_text: str) -> str:
+    """``float in (0, 60]``, ``float > 0``, ``list of int, >= 1 each``; the type without a range."""
+    if not range_text:
+        return type_text
+    if range_text[0] in "([":
+        return f"{type_text} in {range_text}"
+    return (
+        f"{type_text}, {range_text}"
+        if type_text.startswith("list")
+        else f"{type_text} {range_text}"
+    )
+
+
 def _value_text(value: object) -> str:
     if isinstance(value, enum.Enum):
         return _value_text(value.value)
@@ -449,7 +471,8 @@ def _value_text(value: object) -> str:
 def _walk(obj: object, prefix: str, about: str, out: list[str], keys: list[str]) -> None:
     """Append the Markdown of one section (and its subsections) of the configuration tree."""
     cls = type(obj)
-    head, docs = _split_docstring(cls)
+    head, _ = _split_docstring(cls)
+    docs = _field_docs(cls)
     hints = typing.get_type_hints(cls)
     fields = _init_fields(obj)
     leaves = [f for f in fields if not _is_section(getattr(obj, f.name))]
@@ -467,7 +490,7 @@ def _walk(obj: object, prefix: str, about: str, out: list[str], keys: list[str])
             keys.append(key)
             cells = (
                 _code(key),
-                _type_text(hints[f.name]),
+                _with_range(_type_text(hints[f.name]), field_range(cls, f.name)),
                 _code(_value_text(getattr(obj, f.name))),
                 docs.get(f.name, ""),
             )
@@ -482,7 +505,7 @@ def _walk(obj: object, prefix: str, about: str, out: list[str], keys: list[str])
 _CONFIG_INTRO = """\
 # Configuration reference
 
-A run is configured by one tree of frozen dataclasses,
+A run is configured by one tree of frozen pydantic dataclasses,
 `taunav.config.RunConfig`; every leaf has a dotted key (`spa.alpha_s`). The
 defaults are what `taunav run` uses when nothing is set; `config.json` in a run's output folder
 holds the resolved configuration of that run.
@@ -520,7 +543,8 @@ $ taunav run corridor --set spa.alpa_s=0.3
 taunav run: error: unknown configuration key 'spa.alpa_s'; did you mean 'spa.alpha_s'?
 ```
 
-The descriptions below come from the docstrings of the configuration classes: they name a
+The types, ranges and descriptions below come from the schema of the configuration classes
+(`taunav.config.section`: each field's `Field` constraints and docstring): they name a
 choice by its Python name (`SHI_TOMASI`, `FIXED_YAW_RATE`), which is accepted too,
 case-insensitively, beside the value in the type column (`shi-tomasi`, `fixed_yaw_rate`), and
 they say None where a file or `--set` says `null`.

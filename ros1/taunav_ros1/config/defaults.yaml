@@ -47,73 +47,73 @@ taunav_tau:
     trim_fraction: 0.15  # Fraction of the sorted samples dropped at each end: int(f * n) values at the low and at the high end (Listing 5.1). In [0, 0.5).
 taunav_controller:
   laws:
-    c_max_s: 20.0  # Upper clamp of a TAU_AT_SWITCH set-point, seconds, >= c_min_s.
-    c_min_s: 0.3  # Lower clamp of a TAU_AT_SWITCH set-point, seconds, > 0.
+    c_max_s: 20.0  # Upper clamp of a TAU_AT_SWITCH set-point, seconds, >= c_min_s. Range: (0, 1000].
+    c_min_s: 0.3  # Lower clamp of a TAU_AT_SWITCH set-point, seconds. Range: (0, 1000].
     c_mode: fixed  # FIXED (c = c_single_wall_s, the thesis's choice) or TAU_AT_SWITCH (c = tau(t0) when the Single Wall law takes over, thesis 7.3).
-    c_single_wall_s: 2.0  # Single Wall set-point c, seconds, > 0, when c_mode is FIXED. The default 2.0 s is about 1.35 m from the wall through the far region of the default 122 degree camera at 0.5 m/s (tau ~ 0.74 d / v).
-    k_single_wall: 0.5  # Single Wall gain k of eqs. 7.3 / 7.6, >= 0. Tuned in the simulator with c_single_wall_s: k = 0.5 with c = 2.0 s succeeded in 10 of 10 episodes of single-wall and lab-single-wall (seeds 0-4, 376x240) with a minimum clearance of 0.51 m, where k = 1.0 with c = 1.5 s succeeded in 7 of 10 and touched the wall: with the SPA delay a high gain turns one noisy far tau into a swing into the wall, so the linear no-oscillation bound below is optimistic here.
-    kf: 0.2  # Tau Balancing gain of the outer pair (far_left - far_right), eq. 6.4, >= 0.
-    kf_turn: 1.3  # Turn gain k'f of the outer pair, ch. 8.2 (k'f > kf balances faster), >= 0.
-    km: 0.1  # Tau Balancing gain of the inner pair (left - right), eq. 6.4, >= 0.
-    km_turn: 1.0  # Turn gain of the inner pair, used only when the outer pair is missing, >= 0.
-    reference_speed_mps: 0.5  # Speed the gains, the yaw-rate saturation and the set-point are given for, m/s, >= 0; 0 = use them as given at any speed. At a commanded speed v, at_speed multiplies kf, km, kf_turn, km_turn, k_single_wall, yaw_rate_max_radps (and the obstacle offset's rate and gain) by v / v_ref and divides c_single_wall_s and the scene's imbalance thresholds by it. Why linear in v: a tau difference is a distance difference over v, so u = k (tau_a - tau_b) turns k / v per metre of imbalance; with alpha and beta fixed in seconds, the heading correction each Sense-Perceive-Act cycle makes for a given heading error is then the same at every speed, and so are the turning radius at saturation (0.5 m) and the Single Wall distance. Without it the default gains limit-cycled at 0.3 m/s (saturated +-1 rad/s on alternate cycles) and turned too late at 1 m/s.
-    speed_max_mps: 2.0  # Forward speed saturation, m/s, >= 0 (Jackal: 2 m/s).
-    yaw_rate_max_radps: 1.0  # Yaw rate saturation, rad/s, > 0 (reference: 1 rad/s).
+    c_single_wall_s: 2.0  # Single Wall set-point c, seconds, when c_mode is FIXED. The default 2.0 s is about 1.35 m from the wall through the far region of the default 122 degree camera at 0.5 m/s (tau ~ 0.74 d / v). Range: (0, 1000].
+    k_single_wall: 0.5  # Single Wall gain k of eqs. 7.3 / 7.6. Tuned in the simulator with c_single_wall_s: k = 0.5 with c = 2.0 s succeeded in 10 of 10 episodes of single-wall and lab-single-wall (seeds 0-4, 376x240) with a minimum clearance of 0.51 m, where k = 1.0 with c = 1.5 s succeeded in 7 of 10 and touched the wall: with the SPA delay a high gain turns one noisy far tau into a swing into the wall, so the linear no-oscillation bound below is optimistic here. Range: [0, 100].
+    kf: 0.2  # Tau Balancing gain of the outer pair (far_left - far_right), eq. 6.4. Range: [0, 100].
+    kf_turn: 1.3  # Turn gain k'f of the outer pair, ch. 8.2 (k'f > kf balances faster). Range: [0, 100].
+    km: 0.1  # Tau Balancing gain of the inner pair (left - right), eq. 6.4. Range: [0, 100].
+    km_turn: 1.0  # Turn gain of the inner pair, used only when the outer pair is missing. Range: [0, 100].
+    reference_speed_mps: 0.5  # Speed the gains, the yaw-rate saturation and the set-point are given for, m/s; 0 = use them as given at any speed. At a commanded speed v, at_speed multiplies kf, km, kf_turn, km_turn, k_single_wall, yaw_rate_max_radps (and the obstacle offset's rate and gain) by v / v_ref and divides c_single_wall_s and the scene's imbalance thresholds by it. Why linear in v: a tau difference is a distance difference over v, so u = k (tau_a - tau_b) turns k / v per metre of imbalance; with alpha and beta fixed in seconds, the heading correction each Sense-Perceive-Act cycle makes for a given heading error is then the same at every speed, and so are the turning radius at saturation (0.5 m) and the Single Wall distance. Without it the default gains limit-cycled at 0.3 m/s (saturated +-1 rad/s on alternate cycles) and turned too late at 1 m/s. Range: [0, 10].
+    speed_max_mps: 2.0  # Forward speed saturation, m/s (Jackal: 2 m/s). Range: [0, 10].
+    yaw_rate_max_radps: 1.0  # Yaw rate saturation, rad/s (reference: 1 rad/s). Range: (0, 100].
   layout: reference  # Region layout preset.
   obstacle:
     default_side: left  # Side to offset to when the side taus do not tell which has more room.
-    emergency_centre_tau_s: 0.6  # Obstacle with a centre tau at or below this: stop, and the recovery takes over (recovery.*; latched until reset when it is off); the robot never creeps towards a surface this close, seconds, >= 0.
+    emergency_centre_tau_s: 0.6  # Obstacle with a centre tau at or below this: stop, and the recovery takes over (recovery.*; latched until reset when it is off); the robot never creeps towards a surface this close, seconds. Range: [0, 1000].
     enabled: true  # False = no manoeuvre: an obstacle scene is handled by Tau Balancing alone (the thesis's behaviour), still stopping below the emergency tau.
     hold_offset: true  # Sense-Perceive-Act: hold a FIXED_YAW_RATE offset through one act phase long enough to complete the heading change (as the reference tripled its act phase), instead of interleaving sense phases; the offset is open-loop anyway.
-    k_offset: 1.0  # SINGLE_WALL offset gain, rad/s per s, >= 0.
-    max_attempts: 2  # Offsets tried for one obstacle before stopping, integer >= 1.
+    k_offset: 1.0  # SINGLE_WALL offset gain, rad/s per s. Range: [0, 100].
+    max_attempts: 2  # Offsets tried for one obstacle before stopping. Range: [1, 100].
     offset: fixed_yaw_rate  # FIXED_YAW_RATE or SINGLE_WALL (Single Wall on the side away from the chosen one, with set-point tau(t0) + offset_tau_delta_s, so the robot moves off-centre).
-    offset_heading_rad: 0.8  # Commanded heading change that ends the offset, radians, > 0.
-    offset_lateral_m: 0.75  # Lateral displacement the S-curve (offset, shift, return) aims for, metres, >= 0: half the object's width, half the robot's, and a margin. 0 = no shift and no return: pass right after the offset, at the offset heading.
-    offset_tau_delta_s: 1.0  # SINGLE_WALL offset: set-point increase over tau(t0), seconds, > 0.
-    offset_timeout_s: 2.0  # Longest offset, seconds, > 0.
-    offset_yaw_rate_radps: 1.0  # Yaw rate of the offset, rad/s, > 0 (also the SINGLE_WALL offset's saturation).
-    pass_s: 2.0  # Length of the pass state, seconds, >= 0.
+    offset_heading_rad: 0.8  # Commanded heading change that ends the offset, radians. Range: (0, 6.28319].
+    offset_lateral_m: 0.75  # Lateral displacement the S-curve (offset, shift, return) aims for, metres: half the object's width, half the robot's, and a margin. 0 = no shift and no return: pass right after the offset, at the offset heading. Range: [0, 100].
+    offset_tau_delta_s: 1.0  # SINGLE_WALL offset: set-point increase over tau(t0), seconds. Range: (0, 1000].
+    offset_timeout_s: 2.0  # Longest offset, seconds. Range: (0, 600].
+    offset_yaw_rate_radps: 1.0  # Yaw rate of the offset, rad/s (also the SINGLE_WALL offset's saturation). Range: (0, 100].
+    pass_s: 2.0  # Length of the pass state, seconds. Range: [0, 600].
   recovery:
-    back_off_m: 0.3  # Reverse distance per attempt, metres, in [0, 1]: there is no rear camera, so the robot reverses blind, never farther than this.
-    clear_centre_tau_s: 3.5  # A creep hands back to the normal cycle only when no confirmed centre tau (scaled to the cruising speed) is at or below this, seconds, >= stop_centre_tau_s: at 3.5 s (1.75 m at 0.5 m/s), as far as the obstacle scene looks, the normal cycle has room to act.
-    confirm_count: 2  # Centre readings (the latest and the track_memory before it) that must agree with the distance driven for the centre to count as a surface close ahead, integer >= 1 (1 = every reading counts: no plausibility test).
-    creep_m: 0.3  # Longest forward creep per attempt, metres, >= 0 (0 = never creep).
-    creep_speed_mps: 0.12  # Forward speed while creeping and reverse speed while backing off, m/s, in (0, 0.5]. Slow enough that a sense window (spa.alpha_s) moves the robot a few centimetres; taus sensed at this speed are scaled to the cruising speed before any threshold applies.
+    back_off_m: 0.3  # Reverse distance per attempt, metres: there is no rear camera, so the robot reverses blind, never farther than this. Range: [0, 1].
+    clear_centre_tau_s: 3.5  # A creep hands back to the normal cycle only when no confirmed centre tau (scaled to the cruising speed) is at or below this, seconds, >= stop_centre_tau_s: at 3.5 s (1.75 m at 0.5 m/s), as far as the obstacle scene looks, the normal cycle has room to act. Range: [0, 1000].
+    confirm_count: 2  # Centre readings (the latest and the track_memory before it) that must agree with the distance driven for the centre to count as a surface close ahead (1 = every reading counts: no plausibility test). Range: [1, 100].
+    creep_m: 0.3  # Longest forward creep per attempt, metres (0 = never creep). Range: [0, 10].
+    creep_speed_mps: 0.12  # Forward speed while creeping and reverse speed while backing off, m/s. Slow enough that a sense window (spa.alpha_s) moves the robot a few centimetres; taus sensed at this speed are scaled to the cruising speed before any threshold applies. Range: (0, 0.5].
     enabled: true  # False = the old behaviour: a stop holds until reset (perception lost) or for good (obstacle stopped), the robot waits for the time limit.
-    max_attempts: 3  # Recoveries (wait, creep, back off, turn) tried before the controller declares the way blocked, integer >= 1. Attempts count from the first stop until the robot has got progress_m past it.
-    progress_m: 1.0  # Displacement past the place of the first stop, along the heading the robot had there (dead-reckoned), that proves a recovery worked: the attempt count starts again from zero, metres, > 0. Driving back the way it came never counts.
-    stop_centre_tau_s: 1.6  # A surface across the path at or below this tau (scaled to the cruising speed) outside an obstacle offset stops the robot (a dead end): a centre tau confirmed by one more reading than confirm_count, or both inner taus when each is at most 1.25 times the far one beside it (a frontal wall reads about one tau everywhere), seconds, >= 0 (0 = no stop ahead). A creep that sees such a surface backs off. The default 1.6 s is 0.8 m at 0.5 m/s from the middle of the sense phase: the front (0.26 m ahead of the camera) stays about 0.2 m clear after one more Sense-Perceive-Act cycle of 0.33 m. (The robot never creeps when a surface was within obstacle.emergency_centre_tau_s at the stop.)
-    track_memory: 2  # Readings before the latest that the test compares it with, integer in [1, 10] (2: one reading pulled off by noise does not hide a real surface).
-    track_tolerance_fraction: 0.25  # Relative tolerance of the consistency test, a fraction of the predicted distance, >= 0 (far readings are noisier).
-    track_tolerance_s: 0.3  # Absolute tolerance of the consistency test, seconds of tau at the speed held while sensing (0.15 m at 0.5 m/s, 0.036 m while creeping), >= 0.
-    turn_rad: 0.785  # Turn in place per attempt, radians, in (0, pi], towards the side that last looked freer (else the side of the previous turn), never beyond a right angle from the heading of the first stop: 0.785 (45 degrees) looks ahead, half left and left (or right).
-    turn_rate_radps: 0.5  # Yaw rate of the turn in place, rad/s, > 0.
-    wait_s: 0.5  # Standing still after a stop before recovering, seconds, >= 0.
+    max_attempts: 3  # Recoveries (wait, creep, back off, turn) tried before the controller declares the way blocked. Attempts count from the first stop until the robot has got progress_m past it. Range: [1, 100].
+    progress_m: 1.0  # Displacement past the place of the first stop, along the heading the robot had there (dead-reckoned), that proves a recovery worked: the attempt count starts again from zero, metres. Driving back the way it came never counts. Range: (0, 100].
+    stop_centre_tau_s: 1.6  # A surface across the path at or below this tau (scaled to the cruising speed) outside an obstacle offset stops the robot (a dead end): a centre tau confirmed by one more reading than confirm_count, or both inner taus when each is at most 1.25 times the far one beside it (a frontal wall reads about one tau everywhere), seconds (0 = no stop ahead). A creep that sees such a surface backs off. The default 1.6 s is 0.8 m at 0.5 m/s from the middle of the sense phase: the front (0.26 m ahead of the camera) stays about 0.2 m clear after one more Sense-Perceive-Act cycle of 0.33 m. (The robot never creeps when a surface was within obstacle.emergency_centre_tau_s at the stop.) Range: [0, 1000].
+    track_memory: 2  # Readings before the latest that the test compares it with (2: one reading pulled off by noise does not hide a real surface). Range: [1, 10].
+    track_tolerance_fraction: 0.25  # Relative tolerance of the consistency test, a fraction of the predicted distance (far readings are noisier). Range: [0, 10].
+    track_tolerance_s: 0.3  # Absolute tolerance of the consistency test, seconds of tau at the speed held while sensing (0.15 m at 0.5 m/s, 0.036 m while creeping). Range: [0, 100].
+    turn_rad: 0.785  # Turn in place per attempt, radians, towards the side that last looked freer (else the side of the previous turn), never beyond a right angle from the heading of the first stop: 0.785 (45 degrees) looks ahead, half left and left (or right). Range: (0, 3.14159].
+    turn_rate_radps: 0.5  # Yaw rate of the turn in place, rad/s. Range: (0, 10].
+    wait_s: 0.5  # Standing still after a stop before recovering, seconds. Range: [0, 600].
   robot:
     speed_mps: 0.5  # Cruising forward speed the controller commands (thesis ch. 3: 0.5 m/s), in [0, max_speed_mps].
   ros:
     cmd_vel_stamped: false  # Publish geometry_msgs/TwistStamped instead of Twist (stamped with the node's clock, frame base_link), as Clearpath's ROS 2 Jazzy robots take on cmd_vel. Read at start.
     tick_hz: 10.0  # Rate of the safety timer of the controller and combined nodes (it stops the robot when perception stops arriving), Hz, in [1, 1000].
   safety:
-    clock_reset_s: 1.0  # A stamp this many seconds or more before the previous one is a clock restart (replay loop, simulator reset): the controller resets and starts over. Smaller backward steps and repeated stamps are ignored. Seconds, > 0.
-    lost_timeout_s: 1.5  # Seconds since the last perceive step that saw a usable scene (not lost) after which, once a later perceive step has failed (or, in continuous mode, a frame came without flow), the command is zero speed and the recovery takes over (recovery.*), > 0. Perception that keeps succeeding never stops the robot, however long a cycle is.
+    clock_reset_s: 1.0  # A stamp this many seconds or more before the previous one is a clock restart (replay loop, simulator reset): the controller resets and starts over. Smaller backward steps and repeated stamps are ignored. Seconds. Range: (0, 3600].
+    lost_timeout_s: 1.5  # Seconds since the last perceive step that saw a usable scene (not lost) after which, once a later perceive step has failed (or, in continuous mode, a frame came without flow), the command is zero speed and the recovery takes over (recovery.*). Perception that keeps succeeding never stops the robot, however long a cycle is. Range: (0, 3600].
   scene:
-    confirm_count: 2  # Consecutive perceive steps a new scene must be seen before the mode switches to it, integer >= 1 (1 = no hysteresis). A switch is immediate when the current mode's law cannot be evaluated on the new taus (its regions are missing) and when leaving lost.
-    obstacle_balance_s: 0.5  # |imbalance| below which the sides count as balanced, seconds, >= 0 (reference: 0.5 s).
-    obstacle_centre_tau_s: 3.5  # Centre tau at or below which balanced sides mean an obstacle ahead, seconds, > 0. The reference used 2 s at 1 m/s; at 0.5 m/s that is 1 m, too late to swerve round a 0.5 m object with 1 rad/s, hence 3.5 s (1.75 m) here. It may exceed turn_centre_tau_s: an obstacle needs balanced sides, a turn not.
-    obstacle_confirm_count: 1  # The same for switching to obstacle, integer >= 1. Lower than confirm_count by default: a late obstacle is worse than a needless swerve.
-    obstacle_inner_ratio: 0.85  # An obstacle must look nearer than the view beside it: centre tau at most this fraction of the smaller valid inner tau, > 0. A wall across the view (the end of a bend seen before its opening) has inner taus about equal to or below the centre's, an object with room beside it larger ones: at 0.85 the 0.6 m box of central-obstacle is found (ratio about 0.8 at 1.4 m) and the end wall is not. An object wide enough to fill the inner regions too (0.9 m in a 3 m corridor) is missed; accepting a balanced inner pair instead found it but also took the noisy centre of a 2 m corridor at 1 m/s for an obstacle, and the S-curve then hit the wall. Not applied without a valid inner region; >= 1000 switches the test off.
-    turn_centre_tau_s: 3.0  # Centre tau at or below which a turn can be declared, seconds, > 0 (reference: 3 s, "of the order of some seconds", ch. 8.2).
-    turn_imbalance_s: 1.0  # Smallest |imbalance| that makes a small centre tau a turn, seconds, >= obstacle_balance_s.
-    urgent_centre_tau_s: 1.0  # A turn or obstacle with a centre tau at or below this is adopted at once, skipping the hysteresis, seconds, >= 0.
+    confirm_count: 2  # Consecutive perceive steps a new scene must be seen before the mode switches to it (1 = no hysteresis). A switch is immediate when the current mode's law cannot be evaluated on the new taus (its regions are missing) and when leaving lost. Range: [1, 1000].
+    obstacle_balance_s: 0.5  # |imbalance| below which the sides count as balanced, seconds (reference: 0.5 s). Range: [0, 1000].
+    obstacle_centre_tau_s: 3.5  # Centre tau at or below which balanced sides mean an obstacle ahead, seconds. The reference used 2 s at 1 m/s; at 0.5 m/s that is 1 m, too late to swerve round a 0.5 m object with 1 rad/s, hence 3.5 s (1.75 m) here. It may exceed turn_centre_tau_s: an obstacle needs balanced sides, a turn not. Range: (0, 1000].
+    obstacle_confirm_count: 1  # The same for switching to obstacle. Lower than confirm_count by default: a late obstacle is worse than a needless swerve. Range: [1, 1000].
+    obstacle_inner_ratio: 0.85  # An obstacle must look nearer than the view beside it: centre tau at most this fraction of the smaller valid inner tau. A wall across the view (the end of a bend seen before its opening) has inner taus about equal to or below the centre's, an object with room beside it larger ones: at 0.85 the 0.6 m box of central-obstacle is found (ratio about 0.8 at 1.4 m) and the end wall is not. An object wide enough to fill the inner regions too (0.9 m in a 3 m corridor) is missed; accepting a balanced inner pair instead found it but also took the noisy centre of a 2 m corridor at 1 m/s for an obstacle, and the S-curve then hit the wall. Not applied without a valid inner region; >= 1000 switches the test off. Range: (0, 1e+06].
+    turn_centre_tau_s: 3.0  # Centre tau at or below which a turn can be declared, seconds (reference: 3 s, "of the order of some seconds", ch. 8.2). Range: (0, 1000].
+    turn_imbalance_s: 1.0  # Smallest |imbalance| that makes a small centre tau a turn, seconds, >= obstacle_balance_s. Range: [0, 1000].
+    urgent_centre_tau_s: 1.0  # A turn or obstacle with a centre tau at or below this is adopted at once, skipping the hysteresis, seconds. Range: [0, 1000].
   spa:
-    alpha_s: 0.4  # Sense phase length alpha, seconds, > 0 (thesis 3.2.1: 0.4 s; alpha/beta ~ 1.5 worked best). The robot drives straight while taus are pooled.
-    beta_s: 0.25  # Act phase length beta, seconds, > 0 (thesis: 0.25 s). The action chosen at the perceive step is held for this long.
-    continuous_window_s: 0.1  # Continuous mode: length of the sliding window of flow fields pooled for each frame's perception, seconds, > 0.
+    alpha_s: 0.4  # Sense phase length alpha, seconds (thesis 3.2.1: 0.4 s; alpha/beta ~ 1.5 worked best). The robot drives straight while taus are pooled. Range: (0, 60].
+    beta_s: 0.25  # Act phase length beta, seconds (thesis: 0.25 s). The action chosen at the perceive step is held for this long. Range: (0, 60].
+    continuous_window_s: 0.1  # Continuous mode: length of the sliding window of flow fields pooled for each frame's perception, seconds. Range: (0, 60].
     enabled: true  # True = Sense-Perceive-Act; False = continuous mode (perceive every frame on a sliding window and act at once), for comparison.
-    min_frames: 1  # Fewest pooled flow fields for a perceive step to trust its taus; fewer and every region counts as missing. Integer >= 1.
-    settle_s: 0.05  # Seconds at the start of each sense phase whose flow is not pooled, >= 0 and < alpha_s: residual rotation after the act phase corrupts the first taus (5.2). A frame whose flow interval reaches back into the act phase is never pooled. Default 0.05 s: a robot limited to 25 rad/s^2 (robot.max_yaw_accel_radps2) still turns for 0.04 s after a 1 rad/s act phase, and a frame exposed while it turns is blurred too. Its flow (100 px/s of rotation at the centre of the default camera after a 0.7 rad/s act phase) read as centre taus of 0.07-0.7 s; under image noise, with the far view's own flow within the noise, those were all the centre had, and bridge turned off its path at phantom obstacles. 0 = pool from the first field inside the sense phase, as before.
+    min_frames: 1  # Fewest pooled flow fields for a perceive step to trust its taus; fewer and every region counts as missing. Range: [1, 100000].
+    settle_s: 0.05  # Seconds at the start of each sense phase whose flow is not pooled, < alpha_s: residual rotation after the act phase corrupts the first taus (5.2). A frame whose flow interval reaches back into the act phase is never pooled. Default 0.05 s: a robot limited to 25 rad/s^2 (robot.max_yaw_accel_radps2) still turns for 0.04 s after a 1 rad/s act phase, and a frame exposed while it turns is blurred too. Its flow (100 px/s of rotation at the centre of the default camera after a 0.7 rad/s act phase) read as centre taus of 0.07-0.7 s; under image noise, with the far view's own flow within the noise, those were all the centre had, and bridge turned off its path at phantom obstacles. 0 = pool from the first field inside the sense phase, as before. Range: [0, 60].
   tau:
     early_trim_fraction: 0.3  # Trim fraction of the early samples, in [0, 0.5).
     early_window_s: 0.0  # Samples whose frame stamp lies less than this after the first frame of the window are trimmed with early_trim_fraction instead (thesis 5.2: taus at the start of the sense phase still carry rotation). 0 disables it. >= 0.
@@ -122,36 +122,36 @@ taunav_controller:
     trim_fraction: 0.15  # Fraction of the sorted samples dropped at each end: int(f * n) values at the low and at the high end (Listing 5.1). In [0, 0.5).
 taunav_combined:
   laws:
-    c_max_s: 20.0  # Upper clamp of a TAU_AT_SWITCH set-point, seconds, >= c_min_s.
-    c_min_s: 0.3  # Lower clamp of a TAU_AT_SWITCH set-point, seconds, > 0.
+    c_max_s: 20.0  # Upper clamp of a TAU_AT_SWITCH set-point, seconds, >= c_min_s. Range: (0, 1000].
+    c_min_s: 0.3  # Lower clamp of a TAU_AT_SWITCH set-point, seconds. Range: (0, 1000].
     c_mode: fixed  # FIXED (c = c_single_wall_s, the thesis's choice) or TAU_AT_SWITCH (c = tau(t0) when the Single Wall law takes over, thesis 7.3).
-    c_single_wall_s: 2.0  # Single Wall set-point c, seconds, > 0, when c_mode is FIXED. The default 2.0 s is about 1.35 m from the wall through the far region of the default 122 degree camera at 0.5 m/s (tau ~ 0.74 d / v).
-    k_single_wall: 0.5  # Single Wall gain k of eqs. 7.3 / 7.6, >= 0. Tuned in the simulator with c_single_wall_s: k = 0.5 with c = 2.0 s succeeded in 10 of 10 episodes of single-wall and lab-single-wall (seeds 0-4, 376x240) with a minimum clearance of 0.51 m, where k = 1.0 with c = 1.5 s succeeded in 7 of 10 and touched the wall: with the SPA delay a high gain turns one noisy far tau into a swing into the wall, so the linear no-oscillation bound below is optimistic here.
-    kf: 0.2  # Tau Balancing gain of the outer pair (far_left - far_right), eq. 6.4, >= 0.
-    kf_turn: 1.3  # Turn gain k'f of the outer pair, ch. 8.2 (k'f > kf balances faster), >= 0.
-    km: 0.1  # Tau Balancing gain of the inner pair (left - right), eq. 6.4, >= 0.
-    km_turn: 1.0  # Turn gain of the inner pair, used only when the outer pair is missing, >= 0.
-    reference_speed_mps: 0.5  # Speed the gains, the yaw-rate saturation and the set-point are given for, m/s, >= 0; 0 = use them as given at any speed. At a commanded speed v, at_speed multiplies kf, km, kf_turn, km_turn, k_single_wall, yaw_rate_max_radps (and the obstacle offset's rate and gain) by v / v_ref and divides c_single_wall_s and the scene's imbalance thresholds by it. Why linear in v: a tau difference is a distance difference over v, so u = k (tau_a - tau_b) turns k / v per metre of imbalance; with alpha and beta fixed in seconds, the heading correction each Sense-Perceive-Act cycle makes for a given heading error is then the same at every speed, and so are the turning radius at saturation (0.5 m) and the Single Wall distance. Without it the default gains limit-cycled at 0.3 m/s (saturated +-1 rad/s on alternate cycles) and turned too late at 1 m/s.
-    speed_max_mps: 2.0  # Forward speed saturation, m/s, >= 0 (Jackal: 2 m/s).
-    yaw_rate_max_radps: 1.0  # Yaw rate saturation, rad/s, > 0 (reference: 1 rad/s).
+    c_single_wall_s: 2.0  # Single Wall set-point c, seconds, when c_mode is FIXED. The default 2.0 s is about 1.35 m from the wall through the far region of the default 122 degree camera at 0.5 m/s (tau ~ 0.74 d / v). Range: (0, 1000].
+    k_single_wall: 0.5  # Single Wall gain k of eqs. 7.3 / 7.6. Tuned in the simulator with c_single_wall_s: k = 0.5 with c = 2.0 s succeeded in 10 of 10 episodes of single-wall and lab-single-wall (seeds 0-4, 376x240) with a minimum clearance of 0.51 m, where k = 1.0 with c = 1.5 s succeeded in 7 of 10 and touched the wall: with the SPA delay a high gain turns one noisy far tau into a swing into the wall, so the linear no-oscillation bound below is optimistic here. Range: [0, 100].
+    kf: 0.2  # Tau Balancing gain of the outer pair (far_left - far_right), eq. 6.4. Range: [0, 100].
+    kf_turn: 1.3  # Turn gain k'f of the outer pair, ch. 8.2 (k'f > kf balances faster). Range: [0, 100].
+    km: 0.1  # Tau Balancing gain of the inner pair (left - right), eq. 6.4. Range: [0, 100].
+    km_turn: 1.0  # Turn gain of the inner pair, used only when the outer pair is missing. Range: [0, 100].
+    reference_speed_mps: 0.5  # Speed the gains, the yaw-rate saturation and the set-point are given for, m/s; 0 = use them as given at any speed. At a commanded speed v, at_speed multiplies kf, km, kf_turn, km_turn, k_single_wall, yaw_rate_max_radps (and the obstacle offset's rate and gain) by v / v_ref and divides c_single_wall_s and the scene's imbalance thresholds by it. Why linear in v: a tau difference is a distance difference over v, so u = k (tau_a - tau_b) turns k / v per metre of imbalance; with alpha and beta fixed in seconds, the heading correction each Sense-Perceive-Act cycle makes for a given heading error is then the same at every speed, and so are the turning radius at saturation (0.5 m) and the Single Wall distance. Without it the default gains limit-cycled at 0.3 m/s (saturated +-1 rad/s on alternate cycles) and turned too late at 1 m/s. Range: [0, 10].
+    speed_max_mps: 2.0  # Forward speed saturation, m/s (Jackal: 2 m/s). Range: [0, 10].
+    yaw_rate_max_radps: 1.0  # Yaw rate saturation, rad/s (reference: 1 rad/s). Range: (0, 100].
   layout: reference  # Region layout preset.
   node:
     undistort: false  # Undistort feature positions with the camera's distortion coefficients (CameraInfo d or the calibration YAML) before tau (tau_computation, combined).
     yaw_rate_max_age_s: 0.2  # With perception.derotation = imu, the oldest yaw-rate sample a frame may use, seconds after the sample's stamp, > 0: a frame whose interval holds no sample takes the latest one (an odometry slower than the camera) if it is at most this old; otherwise, or before any, the frame is used without derotation and the node warns (tau_computation, combined).
   obstacle:
     default_side: left  # Side to offset to when the side taus do not tell which has more room.
-    emergency_centre_tau_s: 0.6  # Obstacle with a centre tau at or below this: stop, and the recovery takes over (recovery.*; latched until reset when it is off); the robot never creeps towards a surface this close, seconds, >= 0.
+    emergency_centre_tau_s: 0.6  # Obstacle with a centre tau at or below this: stop, and the recovery takes over (recovery.*; latched until reset when it is off); the robot never creeps towards a surface this close, seconds. Range: [0, 1000].
     enabled: true  # False = no manoeuvre: an obstacle scene is handled by Tau Balancing alone (the thesis's behaviour), still stopping below the emergency tau.
     hold_offset: true  # Sense-Perceive-Act: hold a FIXED_YAW_RATE offset through one act phase long enough to complete the heading change (as the reference tripled its act phase), instead of interleaving sense phases; the offset is open-loop anyway.
-    k_offset: 1.0  # SINGLE_WALL offset gain, rad/s per s, >= 0.
-    max_attempts: 2  # Offsets tried for one obstacle before stopping, integer >= 1.
+    k_offset: 1.0  # SINGLE_WALL offset gain, rad/s per s. Range: [0, 100].
+    max_attempts: 2  # Offsets tried for one obstacle before stopping. Range: [1, 100].
     offset: fixed_yaw_rate  # FIXED_YAW_RATE or SINGLE_WALL (Single Wall on the side away from the chosen one, with set-point tau(t0) + offset_tau_delta_s, so the robot moves off-centre).
-    offset_heading_rad: 0.8  # Commanded heading change that ends the offset, radians, > 0.
-    offset_lateral_m: 0.75  # Lateral displacement the S-curve (offset, shift, return) aims for, metres, >= 0: half the object's width, half the robot's, and a margin. 0 = no shift and no return: pass right after the offset, at the offset heading.
-    offset_tau_delta_s: 1.0  # SINGLE_WALL offset: set-point increase over tau(t0), seconds, > 0.
-    offset_timeout_s: 2.0  # Longest offset, seconds, > 0.
-    offset_yaw_rate_radps: 1.0  # Yaw rate of the offset, rad/s, > 0 (also the SINGLE_WALL offset's saturation).
-    pass_s: 2.0  # Length of the pass state, seconds, >= 0.
+    offset_heading_rad: 0.8  # Commanded heading change that ends the offset, radians. Range: (0, 6.28319].
+    offset_lateral_m: 0.75  # Lateral displacement the S-curve (offset, shift, return) aims for, metres: half the object's width, half the robot's, and a margin. 0 = no shift and no return: pass right after the offset, at the offset heading. Range: [0, 100].
+    offset_tau_delta_s: 1.0  # SINGLE_WALL offset: set-point increase over tau(t0), seconds. Range: (0, 1000].
+    offset_timeout_s: 2.0  # Longest offset, seconds. Range: (0, 600].
+    offset_yaw_rate_radps: 1.0  # Yaw rate of the offset, rad/s (also the SINGLE_WALL offset's saturation). Range: (0, 100].
+    pass_s: 2.0  # Length of the pass state, seconds. Range: [0, 600].
   perception:
     derotation: none  # NONE (default) or IMU: remove the rotational flow predicted from the measured yaw rate and the camera intrinsics from each feature's flow before tau (Derotation; the Tau stage applies it, the tracker ignores it).
     detector: orb  # ORB (default, thesis), FAST or SHI_TOMASI.
@@ -177,21 +177,21 @@ taunav_combined:
     redetect_interval_frames: 10  # TRACKED: a strip below redetect_fraction of its budget that still holds at least redetect_fraction of the tracks its last detection left it with (the texture there cannot fill the budget) is topped up only every this many frames; 1 = on every frame it is low. Sparse textures (the thesis's p = 0.05 walls) keep every strip below half its budget, and detecting there on every frame costs a full detector pass for a handful of new features.
     shi_tomasi_quality: 0.01  # SHI_TOMASI qualityLevel, in (0, 1).
   recovery:
-    back_off_m: 0.3  # Reverse distance per attempt, metres, in [0, 1]: there is no rear camera, so the robot reverses blind, never farther than this.
-    clear_centre_tau_s: 3.5  # A creep hands back to the normal cycle only when no confirmed centre tau (scaled to the cruising speed) is at or below this, seconds, >= stop_centre_tau_s: at 3.5 s (1.75 m at 0.5 m/s), as far as the obstacle scene looks, the normal cycle has room to act.
-    confirm_count: 2  # Centre readings (the latest and the track_memory before it) that must agree with the distance driven for the centre to count as a surface close ahead, integer >= 1 (1 = every reading counts: no plausibility test).
-    creep_m: 0.3  # Longest forward creep per attempt, metres, >= 0 (0 = never creep).
-    creep_speed_mps: 0.12  # Forward speed while creeping and reverse speed while backing off, m/s, in (0, 0.5]. Slow enough that a sense window (spa.alpha_s) moves the robot a few centimetres; taus sensed at this speed are scaled to the cruising speed before any threshold applies.
+    back_off_m: 0.3  # Reverse distance per attempt, metres: there is no rear camera, so the robot reverses blind, never farther than this. Range: [0, 1].
+    clear_centre_tau_s: 3.5  # A creep hands back to the normal cycle only when no confirmed centre tau (scaled to the cruising speed) is at or below this, seconds, >= stop_centre_tau_s: at 3.5 s (1.75 m at 0.5 m/s), as far as the obstacle scene looks, the normal cycle has room to act. Range: [0, 1000].
+    confirm_count: 2  # Centre readings (the latest and the track_memory before it) that must agree with the distance driven for the centre to count as a surface close ahead (1 = every reading counts: no plausibility test). Range: [1, 100].
+    creep_m: 0.3  # Longest forward creep per attempt, metres (0 = never creep). Range: [0, 10].
+    creep_speed_mps: 0.12  # Forward speed while creeping and reverse speed while backing off, m/s. Slow enough that a sense window (spa.alpha_s) moves the robot a few centimetres; taus sensed at this speed are scaled to the cruising speed before any threshold applies. Range: (0, 0.5].
     enabled: true  # False = the old behaviour: a stop holds until reset (perception lost) or for good (obstacle stopped), the robot waits for the time limit.
-    max_attempts: 3  # Recoveries (wait, creep, back off, turn) tried before the controller declares the way blocked, integer >= 1. Attempts count from the first stop until the robot has got progress_m past it.
-    progress_m: 1.0  # Displacement past the place of the first stop, along the heading the robot had there (dead-reckoned), that proves a recovery worked: the attempt count starts again from zero, metres, > 0. Driving back the way it came never counts.
-    stop_centre_tau_s: 1.6  # A surface across the path at or below this tau (scaled to the cruising speed) outside an obstacle offset stops the robot (a dead end): a centre tau confirmed by one more reading than confirm_count, or both inner taus when each is at most 1.25 times the far one beside it (a frontal wall reads about one tau everywhere), seconds, >= 0 (0 = no stop ahead). A creep that sees such a surface backs off. The default 1.6 s is 0.8 m at 0.5 m/s from the middle of the sense phase: the front (0.26 m ahead of the camera) stays about 0.2 m clear after one more Sense-Perceive-Act cycle of 0.33 m. (The robot never creeps when a surface was within obstacle.emergency_centre_tau_s at the stop.)
-    track_memory: 2  # Readings before the latest that the test compares it with, integer in [1, 10] (2: one reading pulled off by noise does not hide a real surface).
-    track_tolerance_fraction: 0.25  # Relative tolerance of the consistency test, a fraction of the predicted distance, >= 0 (far readings are noisier).
-    track_tolerance_s: 0.3  # Absolute tolerance of the consistency test, seconds of tau at the speed held while sensing (0.15 m at 0.5 m/s, 0.036 m while creeping), >= 0.
-    turn_rad: 0.785  # Turn in place per attempt, radians, in (0, pi], towards the side that last looked freer (else the side of the previous turn), never beyond a right angle from the heading of the first stop: 0.785 (45 degrees) looks ahead, half left and left (or right).
-    turn_rate_radps: 0.5  # Yaw rate of the turn in place, rad/s, > 0.
-    wait_s: 0.5  # Standing still after a stop before recovering, seconds, >= 0.
+    max_attempts: 3  # Recoveries (wait, creep, back off, turn) tried before the controller declares the way blocked. Attempts count from the first stop until the robot has got progress_m past it. Range: [1, 100].
+    progress_m: 1.0  # Displacement past the place of the first stop, along the heading the robot had there (dead-reckoned), that proves a recovery worked: the attempt count starts again from zero, metres. Driving back the way it came never counts. Range: (0, 100].
+    stop_centre_tau_s: 1.6  # A surface across the path at or below this tau (scaled to the cruising speed) outside an obstacle offset stops the robot (a dead end): a centre tau confirmed by one more reading than confirm_count, or both inner taus when each is at most 1.25 times the far one beside it (a frontal wall reads about one tau everywhere), seconds (0 = no stop ahead). A creep that sees such a surface backs off. The default 1.6 s is 0.8 m at 0.5 m/s from the middle of the sense phase: the front (0.26 m ahead of the camera) stays about 0.2 m clear after one more Sense-Perceive-Act cycle of 0.33 m. (The robot never creeps when a surface was within obstacle.emergency_centre_tau_s at the stop.) Range: [0, 1000].
+    track_memory: 2  # Readings before the latest that the test compares it with (2: one reading pulled off by noise does not hide a real surface). Range: [1, 10].
+    track_tolerance_fraction: 0.25  # Relative tolerance of the consistency test, a fraction of the predicted distance (far readings are noisier). Range: [0, 10].
+    track_tolerance_s: 0.3  # Absolute tolerance of the consistency test, seconds of tau at the speed held while sensing (0.15 m at 0.5 m/s, 0.036 m while creeping). Range: [0, 100].
+    turn_rad: 0.785  # Turn in place per attempt, radians, towards the side that last looked freer (else the side of the previous turn), never beyond a right angle from the heading of the first stop: 0.785 (45 degrees) looks ahead, half left and left (or right). Range: (0, 3.14159].
+    turn_rate_radps: 0.5  # Yaw rate of the turn in place, rad/s. Range: (0, 10].
+    wait_s: 0.5  # Standing still after a stop before recovering, seconds. Range: [0, 600].
   robot:
     speed_mps: 0.5  # Cruising forward speed the controller commands (thesis ch. 3: 0.5 m/s), in [0, max_speed_mps].
   ros:
@@ -204,24 +204,24 @@ taunav_combined:
     use_camera_info: true  # Take the principal point from sensor_msgs/CameraInfo when published.
     yaw_rate_source: imu  # With perception.derotation = imu, where the yaw rate comes from: imu (sensor_msgs/Imu angular_velocity.z on /imu/data, mounted z up) or odom (nav_msgs/Odometry twist.twist.angular.z on /odom); topics remappable. Subscribed only while derotation is imu. Read at start.
   safety:
-    clock_reset_s: 1.0  # A stamp this many seconds or more before the previous one is a clock restart (replay loop, simulator reset): the controller resets and starts over. Smaller backward steps and repeated stamps are ignored. Seconds, > 0.
-    lost_timeout_s: 1.5  # Seconds since the last perceive step that saw a usable scene (not lost) after which, once a later perceive step has failed (or, in continuous mode, a frame came without flow), the command is zero speed and the recovery takes over (recovery.*), > 0. Perception that keeps succeeding never stops the robot, however long a cycle is.
+    clock_reset_s: 1.0  # A stamp this many seconds or more before the previous one is a clock restart (replay loop, simulator reset): the controller resets and starts over. Smaller backward steps and repeated stamps are ignored. Seconds. Range: (0, 3600].
+    lost_timeout_s: 1.5  # Seconds since the last perceive step that saw a usable scene (not lost) after which, once a later perceive step has failed (or, in continuous mode, a frame came without flow), the command is zero speed and the recovery takes over (recovery.*). Perception that keeps succeeding never stops the robot, however long a cycle is. Range: (0, 3600].
   scene:
-    confirm_count: 2  # Consecutive perceive steps a new scene must be seen before the mode switches to it, integer >= 1 (1 = no hysteresis). A switch is immediate when the current mode's law cannot be evaluated on the new taus (its regions are missing) and when leaving lost.
-    obstacle_balance_s: 0.5  # |imbalance| below which the sides count as balanced, seconds, >= 0 (reference: 0.5 s).
-    obstacle_centre_tau_s: 3.5  # Centre tau at or below which balanced sides mean an obstacle ahead, seconds, > 0. The reference used 2 s at 1 m/s; at 0.5 m/s that is 1 m, too late to swerve round a 0.5 m object with 1 rad/s, hence 3.5 s (1.75 m) here. It may exceed turn_centre_tau_s: an obstacle needs balanced sides, a turn not.
-    obstacle_confirm_count: 1  # The same for switching to obstacle, integer >= 1. Lower than confirm_count by default: a late obstacle is worse than a needless swerve.
-    obstacle_inner_ratio: 0.85  # An obstacle must look nearer than the view beside it: centre tau at most this fraction of the smaller valid inner tau, > 0. A wall across the view (the end of a bend seen before its opening) has inner taus about equal to or below the centre's, an object with room beside it larger ones: at 0.85 the 0.6 m box of central-obstacle is found (ratio about 0.8 at 1.4 m) and the end wall is not. An object wide enough to fill the inner regions too (0.9 m in a 3 m corridor) is missed; accepting a balanced inner pair instead found it but also took the noisy centre of a 2 m corridor at 1 m/s for an obstacle, and the S-curve then hit the wall. Not applied without a valid inner region; >= 1000 switches the test off.
-    turn_centre_tau_s: 3.0  # Centre tau at or below which a turn can be declared, seconds, > 0 (reference: 3 s, "of the order of some seconds", ch. 8.2).
-    turn_imbalance_s: 1.0  # Smallest |imbalance| that makes a small centre tau a turn, seconds, >= obstacle_balance_s.
-    urgent_centre_tau_s: 1.0  # A turn or obstacle with a centre tau at or below this is adopted at once, skipping the hysteresis, seconds, >= 0.
+    confirm_count: 2  # Consecutive perceive steps a new scene must be seen before the mode switches to it (1 = no hysteresis). A switch is immediate when the current mode's law cannot be evaluated on the new taus (its regions are missing) and when leaving lost. Range: [1, 1000].
+    obstacle_balance_s: 0.5  # |imbalance| below which the sides count as balanced, seconds (reference: 0.5 s). Range: [0, 1000].
+    obstacle_centre_tau_s: 3.5  # Centre tau at or below which balanced sides mean an obstacle ahead, seconds. The reference used 2 s at 1 m/s; at 0.5 m/s that is 1 m, too late to swerve round a 0.5 m object with 1 rad/s, hence 3.5 s (1.75 m) here. It may exceed turn_centre_tau_s: an obstacle needs balanced sides, a turn not. Range: (0, 1000].
+    obstacle_confirm_count: 1  # The same for switching to obstacle. Lower than confirm_count by default: a late obstacle is worse than a needless swerve. Range: [1, 1000].
+    obstacle_inner_ratio: 0.85  # An obstacle must look nearer than the view beside it: centre tau at most this fraction of the smaller valid inner tau. A wall across the view (the end of a bend seen before its opening) has inner taus about equal to or below the centre's, an object with room beside it larger ones: at 0.85 the 0.6 m box of central-obstacle is found (ratio about 0.8 at 1.4 m) and the end wall is not. An object wide enough to fill the inner regions too (0.9 m in a 3 m corridor) is missed; accepting a balanced inner pair instead found it but also took the noisy centre of a 2 m corridor at 1 m/s for an obstacle, and the S-curve then hit the wall. Not applied without a valid inner region; >= 1000 switches the test off. Range: (0, 1e+06].
+    turn_centre_tau_s: 3.0  # Centre tau at or below which a turn can be declared, seconds (reference: 3 s, "of the order of some seconds", ch. 8.2). Range: (0, 1000].
+    turn_imbalance_s: 1.0  # Smallest |imbalance| that makes a small centre tau a turn, seconds, >= obstacle_balance_s. Range: [0, 1000].
+    urgent_centre_tau_s: 1.0  # A turn or obstacle with a centre tau at or below this is adopted at once, skipping the hysteresis, seconds. Range: [0, 1000].
   spa:
-    alpha_s: 0.4  # Sense phase length alpha, seconds, > 0 (thesis 3.2.1: 0.4 s; alpha/beta ~ 1.5 worked best). The robot drives straight while taus are pooled.
-    beta_s: 0.25  # Act phase length beta, seconds, > 0 (thesis: 0.25 s). The action chosen at the perceive step is held for this long.
-    continuous_window_s: 0.1  # Continuous mode: length of the sliding window of flow fields pooled for each frame's perception, seconds, > 0.
+    alpha_s: 0.4  # Sense phase length alpha, seconds (thesis 3.2.1: 0.4 s; alpha/beta ~ 1.5 worked best). The robot drives straight while taus are pooled. Range: (0, 60].
+    beta_s: 0.25  # Act phase length beta, seconds (thesis: 0.25 s). The action chosen at the perceive step is held for this long. Range: (0, 60].
+    continuous_window_s: 0.1  # Continuous mode: length of the sliding window of flow fields pooled for each frame's perception, seconds. Range: (0, 60].
     enabled: true  # True = Sense-Perceive-Act; False = continuous mode (perceive every frame on a sliding window and act at once), for comparison.
-    min_frames: 1  # Fewest pooled flow fields for a perceive step to trust its taus; fewer and every region counts as missing. Integer >= 1.
-    settle_s: 0.05  # Seconds at the start of each sense phase whose flow is not pooled, >= 0 and < alpha_s: residual rotation after the act phase corrupts the first taus (5.2). A frame whose flow interval reaches back into the act phase is never pooled. Default 0.05 s: a robot limited to 25 rad/s^2 (robot.max_yaw_accel_radps2) still turns for 0.04 s after a 1 rad/s act phase, and a frame exposed while it turns is blurred too. Its flow (100 px/s of rotation at the centre of the default camera after a 0.7 rad/s act phase) read as centre taus of 0.07-0.7 s; under image noise, with the far view's own flow within the noise, those were all the centre had, and bridge turned off its path at phantom obstacles. 0 = pool from the first field inside the sense phase, as before.
+    min_frames: 1  # Fewest pooled flow fields for a perceive step to trust its taus; fewer and every region counts as missing. Range: [1, 100000].
+    settle_s: 0.05  # Seconds at the start of each sense phase whose flow is not pooled, < alpha_s: residual rotation after the act phase corrupts the first taus (5.2). A frame whose flow interval reaches back into the act phase is never pooled. Default 0.05 s: a robot limited to 25 rad/s^2 (robot.max_yaw_accel_radps2) still turns for 0.04 s after a 1 rad/s act phase, and a frame exposed while it turns is blurred too. Its flow (100 px/s of rotation at the centre of the default camera after a 0.7 rad/s act phase) read as centre taus of 0.07-0.7 s; under image noise, with the far view's own flow within the noise, those were all the centre had, and bridge turned off its path at phantom obstacles. 0 = pool from the first field inside the sense phase, as before. Range: [0, 60].
   tau:
     early_trim_fraction: 0.3  # Trim fraction of the early samples, in [0, 0.5).
     early_window_s: 0.0  # Samples whose frame stamp lies less than this after the first frame of the window are trimmed with early_trim_fraction instead (thesis 5.2: taus at the start of the sense phase still carry rotation). 0 disables it. >= 0.

@@ -2,18 +2,21 @@
 
 ``ControllerConfig(spa, laws, scene, safety, obstacle, recovery)``; every leaf is a float, int,
 bool or Enum with its unit in its name, so the generic YAML / ``--set key=value`` layer
-(:mod:`taunav.config`) can address it as ``spa.alpha_s``, ``laws.kf``, ... Each section checks
-its own fields in ``__post_init__`` and raises :class:`~taunav.errors.ConfigError` naming the
-field, the expected range and the value it got.
+(:mod:`taunav.config`) can address it as ``spa.alpha_s``, ``laws.kf``, ... Each section is a
+:func:`~taunav.config.section.config_section`: ranges on the fields, a
+:class:`~taunav.errors.ConfigError` naming the field, the expected range and the value it got.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import field, replace
 from enum import Enum
-from typing import TypeVar
+from typing import Annotated, Final
 
+from pydantic import Field
+
+from taunav.config.section import NumberWords, config_section
 from taunav.errors import ConfigError
 from taunav.types import Side
 
@@ -30,7 +33,8 @@ __all__ = [
     "at_speed",
 ]
 
-E = TypeVar("E", bound=Enum)
+#: How the controller's messages say it: ``SpaConfig.alpha_s: expected a value in (0, 60]``.
+_WORDS: Final = NumberWords("a number", "a finite number", "a value")
 
 
 class SingleWallSetpoint(Enum):
@@ -47,67 +51,6 @@ class ObstacleOffset(Enum):
     SINGLE_WALL = "single_wall"  # Single Wall on the other side with a larger set-point
 
 
-def _number(owner: str, name: str, value: object) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        msg = f"{owner}.{name}: expected a number, got {value!r}"
-        raise ConfigError(msg)
-    number = float(value)
-    if not math.isfinite(number):
-        msg = f"{owner}.{name}: expected a finite number, got {value!r}"
-        raise ConfigError(msg)
-    return number
-
-
-def _check_float(
-    obj: object,
-    name: str,
-    *,
-    lo: float | None = None,
-    hi: float | None = None,
-    lo_open: bool = False,
-) -> None:
-    """Validate a float field of ``obj`` in a range and store it as a float."""
-    owner = type(obj).__name__
-    number = _number(owner, name, getattr(obj, name))
-    too_low = lo is not None and (number <= lo if lo_open else number < lo)
-    too_high = hi is not None and number > hi
-    if too_low or too_high:
-        left = "(" if lo_open else "["
-        low = "-inf" if lo is None else f"{lo:g}"
-        high = "inf" if hi is None else f"{hi:g}"
-        msg = f"{owner}.{name}: expected a value in {left}{low}, {high}], got {number!r}"
-        raise ConfigError(msg)
-    object.__setattr__(obj, name, number)
-
-
-def _check_int(obj: object, name: str, *, lo: int, hi: int) -> None:
-    owner = type(obj).__name__
-    value = getattr(obj, name)
-    if isinstance(value, bool) or not isinstance(value, int) or not lo <= value <= hi:
-        msg = f"{owner}.{name}: expected an integer in [{lo}, {hi}], got {value!r}"
-        raise ConfigError(msg)
-
-
-def _check_bool(obj: object, name: str) -> None:
-    value = getattr(obj, name)
-    if not isinstance(value, bool):
-        msg = f"{type(obj).__name__}.{name}: expected true or false, got {value!r}"
-        raise ConfigError(msg)
-
-
-def _check_enum(obj: object, name: str, enum_type: type[E]) -> None:
-    value = getattr(obj, name)
-    if isinstance(value, enum_type):
-        return
-    for member in enum_type:
-        if value == member.value:
-            object.__setattr__(obj, name, member)
-            return
-    valid = ", ".join(str(m.value) for m in enum_type)
-    msg = f"{type(obj).__name__}.{name}: expected one of {valid}, got {value!r}"
-    raise ConfigError(msg)
-
-
 def _check_order(obj: object, small: str, large: str) -> None:
     a, b = getattr(obj, small), getattr(obj, large)
     if a > b:
@@ -116,53 +59,43 @@ def _check_order(obj: object, small: str, large: str) -> None:
         raise ConfigError(msg)
 
 
-@dataclass(frozen=True)
+@config_section(words=_WORDS)
 class SpaConfig:
-    """Sense-Perceive-Act cycle (thesis 3.2, Algorithm 1).
+    """Sense-Perceive-Act cycle (thesis 3.2, Algorithm 1)."""
 
-    Attributes:
-        alpha_s: Sense phase length alpha, seconds, > 0 (thesis 3.2.1: 0.4 s; alpha/beta ~ 1.5
-            worked best). The robot drives straight while taus are pooled.
-        beta_s: Act phase length beta, seconds, > 0 (thesis: 0.25 s). The action chosen at
-            the perceive step is held for this long.
-        enabled: True = Sense-Perceive-Act; False = continuous mode (perceive every frame on
-            a sliding window and act at once), for comparison.
-        settle_s: Seconds at the start of each sense phase whose flow is not pooled, >= 0 and
-            < alpha_s: residual rotation after the act phase corrupts the first taus (5.2).
-            A frame whose flow interval reaches back into the act phase is never pooled.
-            Default 0.05 s: a robot limited to 25 rad/s^2 (``robot.max_yaw_accel_radps2``)
-            still turns for 0.04 s after a 1 rad/s act phase, and a frame exposed while it
-            turns is blurred too. Its flow (100 px/s of rotation at the centre of the default
-            camera after a 0.7 rad/s act phase) read as centre taus of 0.07-0.7 s; under image
-            noise, with the far view's own flow within the noise, those were all the centre
-            had, and bridge turned off its path at phantom obstacles. 0 = pool from the first
-            field inside the sense phase, as before.
-        min_frames: Fewest pooled flow fields for a perceive step to trust its taus; fewer
-            and every region counts as missing. Integer >= 1.
-        continuous_window_s: Continuous mode: length of the sliding window of flow fields
-            pooled for each frame's perception, seconds, > 0.
-    """
-
-    alpha_s: float = 0.4
-    beta_s: float = 0.25
+    alpha_s: Annotated[float, Field(gt=0.0, le=60.0)] = 0.4
+    """Sense phase length alpha, seconds (thesis 3.2.1: 0.4 s; alpha/beta ~ 1.5 worked best).
+    The robot drives straight while taus are pooled."""
+    beta_s: Annotated[float, Field(gt=0.0, le=60.0)] = 0.25
+    """Act phase length beta, seconds (thesis: 0.25 s). The action chosen at the perceive step
+    is held for this long."""
     enabled: bool = True
-    settle_s: float = 0.05
-    min_frames: int = 1
-    continuous_window_s: float = 0.1
+    """True = Sense-Perceive-Act; False = continuous mode (perceive every frame on a sliding window
+    and act at once), for comparison."""
+    settle_s: Annotated[float, Field(ge=0.0, le=60.0)] = 0.05
+    """Seconds at the start of each sense phase whose flow is not pooled, < alpha_s:
+    residual rotation after the act phase corrupts the first taus (5.2). A frame whose flow
+    interval reaches back into the act phase is never pooled. Default 0.05 s: a robot limited to 25
+    rad/s^2 (``robot.max_yaw_accel_radps2``) still turns for 0.04 s after a 1 rad/s act phase, and
+    a frame exposed while it turns is blurred too. Its flow (100 px/s of rotation at the centre of
+    the default camera after a 0.7 rad/s act phase) read as centre taus of 0.07-0.7 s; under image
+    noise, with the far view's own flow within the noise, those were all the centre had, and bridge
+    turned off its path at phantom obstacles. 0 = pool from the first field inside the sense phase,
+    as before."""
+    min_frames: Annotated[int, Field(ge=1, le=100_000)] = 1
+    """Fewest pooled flow fields for a perceive step to trust its taus; fewer and every region
+    counts as missing."""
+    continuous_window_s: Annotated[float, Field(gt=0.0, le=60.0)] = 0.1
+    """Continuous mode: length of the sliding window of flow fields pooled for each frame's
+    perception, seconds."""
 
     def __post_init__(self) -> None:
-        _check_float(self, "alpha_s", lo=0.0, hi=60.0, lo_open=True)
-        _check_float(self, "beta_s", lo=0.0, hi=60.0, lo_open=True)
-        _check_bool(self, "enabled")
-        _check_float(self, "settle_s", lo=0.0, hi=60.0)
         if self.settle_s >= self.alpha_s:
             msg = f"SpaConfig.settle_s: expected < alpha_s ({self.alpha_s:g}), got {self.settle_s}"
             raise ConfigError(msg)
-        _check_int(self, "min_frames", lo=1, hi=100_000)
-        _check_float(self, "continuous_window_s", lo=0.0, hi=60.0, lo_open=True)
 
 
-@dataclass(frozen=True)
+@config_section(words=_WORDS)
 class LawsConfig:
     """Gains, set-points and saturation of the motion primitives (thesis ch. 6, 7, 8).
 
@@ -191,67 +124,54 @@ class LawsConfig:
     - ch. 7, eqs. 7.3 / 7.6: linearisation ``[[0, -1], [fk, -kfc]]``, eigenvalues eq. 7.5,
       real iff ``k > 4 / (f c^2)`` (printed once with "t" for "f"). The reference's k = 1,
       c = 1 with f ~ 0.7 is below 4 / 0.7 = 5.7: oscillatory, as its Single Wall runs were.
-
-    Attributes:
-        kf: Tau Balancing gain of the outer pair (far_left - far_right), eq. 6.4, >= 0.
-        km: Tau Balancing gain of the inner pair (left - right), eq. 6.4, >= 0.
-        kf_turn: Turn gain k'f of the outer pair, ch. 8.2 (k'f > kf balances faster), >= 0.
-        km_turn: Turn gain of the inner pair, used only when the outer pair is missing, >= 0.
-        k_single_wall: Single Wall gain k of eqs. 7.3 / 7.6, >= 0. Tuned in the simulator
-            with ``c_single_wall_s``: k = 0.5 with c = 2.0 s succeeded in 10 of 10 episodes
-            of single-wall and lab-single-wall (seeds 0-4, 376x240) with a minimum clearance
-            of 0.51 m, where k = 1.0 with c = 1.5 s succeeded in 7 of 10 and touched the
-            wall: with the SPA delay a high gain turns one noisy far tau into a swing into
-            the wall, so the linear no-oscillation bound below is optimistic here.
-        c_single_wall_s: Single Wall set-point c, seconds, > 0, when ``c_mode`` is FIXED. The
-            default 2.0 s is about 1.35 m from the wall through the far region of the
-            default 122 degree camera at 0.5 m/s (tau ~ 0.74 d / v).
-        c_mode: FIXED (c = c_single_wall_s, the thesis's choice) or TAU_AT_SWITCH
-            (c = tau(t0) when the Single Wall law takes over, thesis 7.3).
-        c_min_s: Lower clamp of a TAU_AT_SWITCH set-point, seconds, > 0.
-        c_max_s: Upper clamp of a TAU_AT_SWITCH set-point, seconds, >= c_min_s.
-        yaw_rate_max_radps: Yaw rate saturation, rad/s, > 0 (reference: 1 rad/s).
-        speed_max_mps: Forward speed saturation, m/s, >= 0 (Jackal: 2 m/s).
-        reference_speed_mps: Speed the gains, the yaw-rate saturation and the set-point are
-            given for, m/s, >= 0; 0 = use them as given at any speed. At a commanded speed v,
-            :func:`at_speed` multiplies kf, km, kf_turn, km_turn, k_single_wall,
-            yaw_rate_max_radps (and the obstacle offset's rate and gain) by ``v / v_ref`` and
-            divides c_single_wall_s and the scene's imbalance thresholds by it. Why linear in v:
-            a tau difference is a distance difference over v, so ``u = k (tau_a - tau_b)`` turns
-            ``k / v`` per metre of imbalance; with alpha and beta fixed in seconds, the heading
-            correction each Sense-Perceive-Act cycle makes for a given heading error is then the
-            same at every speed, and so are the turning radius at saturation (0.5 m) and the
-            Single Wall distance. Without it the default gains limit-cycled at 0.3 m/s
-            (saturated +-1 rad/s on alternate cycles) and turned too late at 1 m/s.
     """
 
-    kf: float = 0.2
-    km: float = 0.1
-    kf_turn: float = 1.3
-    km_turn: float = 1.0
-    k_single_wall: float = 0.5
-    c_single_wall_s: float = 2.0
-    c_mode: SingleWallSetpoint = SingleWallSetpoint.FIXED
-    c_min_s: float = 0.3
-    c_max_s: float = 20.0
-    yaw_rate_max_radps: float = 1.0
-    speed_max_mps: float = 2.0
-    reference_speed_mps: float = 0.5
+    kf: Annotated[float, Field(ge=0.0, le=100.0)] = 0.2
+    """Tau Balancing gain of the outer pair (far_left - far_right), eq. 6.4."""
+    km: Annotated[float, Field(ge=0.0, le=100.0)] = 0.1
+    """Tau Balancing gain of the inner pair (left - right), eq. 6.4."""
+    kf_turn: Annotated[float, Field(ge=0.0, le=100.0)] = 1.3
+    """Turn gain k'f of the outer pair, ch. 8.2 (k'f > kf balances faster)."""
+    km_turn: Annotated[float, Field(ge=0.0, le=100.0)] = 1.0
+    """Turn gain of the inner pair, used only when the outer pair is missing."""
+    k_single_wall: Annotated[float, Field(ge=0.0, le=100.0)] = 0.5
+    """Single Wall gain k of eqs. 7.3 / 7.6. Tuned in the simulator with ``c_single_wall_s``:
+    k = 0.5 with c = 2.0 s succeeded in 10 of 10 episodes of single-wall and lab-single-wall (seeds
+    0-4, 376x240) with a minimum clearance of 0.51 m, where k = 1.0 with c = 1.5 s succeeded in 7
+    of 10 and touched the wall: with the SPA delay a high gain turns one noisy far tau into a swing
+    into the wall, so the linear no-oscillation bound below is optimistic here."""
+    c_single_wall_s: Annotated[float, Field(gt=0.0, le=1000.0)] = 2.0
+    """Single Wall set-point c, seconds, when ``c_mode`` is FIXED. The default 2.0 s is about
+    1.35 m from the wall through the far region of the default 122 degree camera at 0.5 m/s (tau ~
+    0.74 d / v)."""
+    c_mode: Annotated[SingleWallSetpoint, Field(strict=False)] = SingleWallSetpoint.FIXED
+    """FIXED (c = c_single_wall_s, the thesis's choice) or TAU_AT_SWITCH (c = tau(t0) when the
+    Single Wall law takes over, thesis 7.3)."""
+    c_min_s: Annotated[float, Field(gt=0.0, le=1000.0)] = 0.3
+    """Lower clamp of a TAU_AT_SWITCH set-point, seconds."""
+    c_max_s: Annotated[float, Field(gt=0.0, le=1000.0)] = 20.0
+    """Upper clamp of a TAU_AT_SWITCH set-point, seconds, >= c_min_s."""
+    yaw_rate_max_radps: Annotated[float, Field(gt=0.0, le=100.0)] = 1.0
+    """Yaw rate saturation, rad/s (reference: 1 rad/s)."""
+    speed_max_mps: Annotated[float, Field(ge=0.0, le=10.0)] = 2.0
+    """Forward speed saturation, m/s (Jackal: 2 m/s)."""
+    reference_speed_mps: Annotated[float, Field(ge=0.0, le=10.0)] = 0.5
+    """Speed the gains, the yaw-rate saturation and the set-point are given for, m/s; 0 = use
+    them as given at any speed. At a commanded speed v, :func:`at_speed` multiplies kf, km,
+    kf_turn, km_turn, k_single_wall, yaw_rate_max_radps (and the obstacle offset's rate and gain)
+    by ``v / v_ref`` and divides c_single_wall_s and the scene's imbalance thresholds by it. Why
+    linear in v: a tau difference is a distance difference over v, so ``u = k (tau_a - tau_b)``
+    turns ``k / v`` per metre of imbalance; with alpha and beta fixed in seconds, the heading
+    correction each Sense-Perceive-Act cycle makes for a given heading error is then the same at
+    every speed, and so are the turning radius at saturation (0.5 m) and the Single Wall distance.
+    Without it the default gains limit-cycled at 0.3 m/s (saturated +-1 rad/s on alternate cycles)
+    and turned too late at 1 m/s."""
 
     def __post_init__(self) -> None:
-        _check_float(self, "reference_speed_mps", lo=0.0, hi=10.0)
-        for name in ("kf", "km", "kf_turn", "km_turn", "k_single_wall"):
-            _check_float(self, name, lo=0.0, hi=100.0)
-        _check_float(self, "c_single_wall_s", lo=0.0, hi=1000.0, lo_open=True)
-        _check_enum(self, "c_mode", SingleWallSetpoint)
-        _check_float(self, "c_min_s", lo=0.0, hi=1000.0, lo_open=True)
-        _check_float(self, "c_max_s", lo=0.0, hi=1000.0, lo_open=True)
         _check_order(self, "c_min_s", "c_max_s")
-        _check_float(self, "yaw_rate_max_radps", lo=0.0, hi=100.0, lo_open=True)
-        _check_float(self, "speed_max_mps", lo=0.0, hi=10.0)
 
 
-@dataclass(frozen=True)
+@config_section(words=_WORDS)
 class SceneConfig:
     """Scene classification from region taus (thesis ch. 8) and its hysteresis.
 
@@ -261,83 +181,61 @@ class SceneConfig:
     is ``tau_far_left - tau_far_right`` (outer pair) or, without it, ``tau_left - tau_right``.
     The two imbalance thresholds hold at ``laws.reference_speed_mps`` and scale with the
     commanded speed (:func:`at_speed`); the centre thresholds are times, kept at any speed.
-
-    Attributes:
-        turn_centre_tau_s: Centre tau at or below which a turn can be declared, seconds, > 0
-            (reference: 3 s, "of the order of some seconds", ch. 8.2).
-        turn_imbalance_s: Smallest |imbalance| that makes a small centre tau a turn, seconds,
-            >= obstacle_balance_s.
-        obstacle_centre_tau_s: Centre tau at or below which balanced sides mean an obstacle
-            ahead, seconds, > 0. The reference used 2 s at 1 m/s; at 0.5 m/s that is 1 m, too
-            late to swerve round a 0.5 m object with 1 rad/s, hence 3.5 s (1.75 m) here.
-            It may exceed turn_centre_tau_s: an obstacle needs balanced sides, a turn not.
-        obstacle_balance_s: |imbalance| below which the sides count as balanced, seconds,
-            >= 0 (reference: 0.5 s).
-        obstacle_inner_ratio: An obstacle must look nearer than the view beside it: centre
-            tau at most this fraction of the smaller valid inner tau, > 0. A wall across the
-            view (the end of a bend seen before its opening) has inner taus about equal to or
-            below the centre's, an object with room beside it larger ones: at 0.85 the 0.6 m
-            box of central-obstacle is found (ratio about 0.8 at 1.4 m) and the end wall is
-            not. An object wide enough to fill the inner regions too (0.9 m in a 3 m
-            corridor) is missed; accepting a balanced inner pair instead found it but also
-            took the noisy centre of a 2 m corridor at 1 m/s for an obstacle, and the S-curve
-            then hit the wall. Not applied without a valid inner region; >= 1000 switches the
-            test off.
-        urgent_centre_tau_s: A turn or obstacle with a centre tau at or below this is adopted
-            at once, skipping the hysteresis, seconds, >= 0.
-        confirm_count: Consecutive perceive steps a new scene must be seen before the mode
-            switches to it, integer >= 1 (1 = no hysteresis). A switch is immediate when the
-            current mode's law cannot be evaluated on the new taus (its regions are missing)
-            and when leaving ``lost``.
-        obstacle_confirm_count: The same for switching to ``obstacle``, integer >= 1. Lower
-            than confirm_count by default: a late obstacle is worse than a needless swerve.
     """
 
-    turn_centre_tau_s: float = 3.0
-    turn_imbalance_s: float = 1.0
-    obstacle_centre_tau_s: float = 3.5
-    obstacle_balance_s: float = 0.5
-    obstacle_inner_ratio: float = 0.85
-    urgent_centre_tau_s: float = 1.0
-    confirm_count: int = 2
-    obstacle_confirm_count: int = 1
+    turn_centre_tau_s: Annotated[float, Field(gt=0.0, le=1000.0)] = 3.0
+    """Centre tau at or below which a turn can be declared, seconds (reference: 3 s, "of the
+    order of some seconds", ch. 8.2)."""
+    turn_imbalance_s: Annotated[float, Field(ge=0.0, le=1000.0)] = 1.0
+    """Smallest |imbalance| that makes a small centre tau a turn, seconds, >=
+    obstacle_balance_s."""
+    obstacle_centre_tau_s: Annotated[float, Field(gt=0.0, le=1000.0)] = 3.5
+    """Centre tau at or below which balanced sides mean an obstacle ahead, seconds. The
+    reference used 2 s at 1 m/s; at 0.5 m/s that is 1 m, too late to swerve round a 0.5 m object
+    with 1 rad/s, hence 3.5 s (1.75 m) here. It may exceed turn_centre_tau_s: an obstacle needs
+    balanced sides, a turn not."""
+    obstacle_balance_s: Annotated[float, Field(ge=0.0, le=1000.0)] = 0.5
+    """|imbalance| below which the sides count as balanced, seconds (reference: 0.5 s)."""
+    obstacle_inner_ratio: Annotated[float, Field(gt=0.0, le=1.0e6)] = 0.85
+    """An obstacle must look nearer than the view beside it: centre tau at most this fraction of
+    the smaller valid inner tau. A wall across the view (the end of a bend seen before its
+    opening) has inner taus about equal to or below the centre's, an object with room beside it
+    larger ones: at 0.85 the 0.6 m box of central-obstacle is found (ratio about 0.8 at 1.4 m) and
+    the end wall is not. An object wide enough to fill the inner regions too (0.9 m in a 3 m
+    corridor) is missed; accepting a balanced inner pair instead found it but also took the noisy
+    centre of a 2 m corridor at 1 m/s for an obstacle, and the S-curve then hit the wall. Not
+    applied without a valid inner region; >= 1000 switches the test off."""
+    urgent_centre_tau_s: Annotated[float, Field(ge=0.0, le=1000.0)] = 1.0
+    """A turn or obstacle with a centre tau at or below this is adopted at once, skipping the
+    hysteresis, seconds."""
+    confirm_count: Annotated[int, Field(ge=1, le=1000)] = 2
+    """Consecutive perceive steps a new scene must be seen before the mode switches to it (1 = no
+    hysteresis). A switch is immediate when the current mode's law cannot be evaluated
+    on the new taus (its regions are missing) and when leaving ``lost``."""
+    obstacle_confirm_count: Annotated[int, Field(ge=1, le=1000)] = 1
+    """The same for switching to ``obstacle``. Lower than confirm_count by default: a
+    late obstacle is worse than a needless swerve."""
 
     def __post_init__(self) -> None:
-        _check_float(self, "turn_centre_tau_s", lo=0.0, hi=1000.0, lo_open=True)
-        _check_float(self, "turn_imbalance_s", lo=0.0, hi=1000.0)
-        _check_float(self, "obstacle_centre_tau_s", lo=0.0, hi=1000.0, lo_open=True)
-        _check_float(self, "obstacle_balance_s", lo=0.0, hi=1000.0)
-        _check_float(self, "obstacle_inner_ratio", lo=0.0, hi=1.0e6, lo_open=True)
         _check_order(self, "obstacle_balance_s", "turn_imbalance_s")
-        _check_float(self, "urgent_centre_tau_s", lo=0.0, hi=1000.0)
-        _check_int(self, "confirm_count", lo=1, hi=1000)
-        _check_int(self, "obstacle_confirm_count", lo=1, hi=1000)
 
 
-@dataclass(frozen=True)
+@config_section(words=_WORDS)
 class SafetyConfig:
-    """When the controller stops the robot, and how it treats its clock.
+    """When the controller stops the robot, and how it treats its clock."""
 
-    Attributes:
-        lost_timeout_s: Seconds since the last perceive step that saw a usable scene (not
-            ``lost``) after which, once a later perceive step has failed (or, in continuous
-            mode, a frame came without flow), the command is zero speed and the recovery
-            takes over (``recovery.*``), > 0. Perception that keeps succeeding never stops the
-            robot, however long a cycle is.
-        clock_reset_s: A stamp this many seconds or more before the previous one is a clock
-            restart (replay loop, simulator reset): the controller resets and starts over.
-            Smaller backward steps and repeated stamps are ignored. Seconds, > 0.
-    """
-
-    lost_timeout_s: float = 1.5
-    clock_reset_s: float = 1.0
-
-    def __post_init__(self) -> None:
-        _check_float(self, "lost_timeout_s", lo=0.0, hi=3600.0, lo_open=True)
-        _check_float(self, "clock_reset_s", lo=0.0, hi=3600.0, lo_open=True)
+    lost_timeout_s: Annotated[float, Field(gt=0.0, le=3600.0)] = 1.5
+    """Seconds since the last perceive step that saw a usable scene (not ``lost``) after which,
+    once a later perceive step has failed (or, in continuous mode, a frame came without flow), the
+    command is zero speed and the recovery takes over (``recovery.*``). Perception that keeps
+    succeeding never stops the robot, however long a cycle is."""
+    clock_reset_s: Annotated[float, Field(gt=0.0, le=3600.0)] = 1.0
+    """A stamp this many seconds or more before the previous one is a clock restart (replay loop,
+    simulator reset): the controller resets and starts over. Smaller backward steps and repeated
+    stamps are ignored. Seconds."""
 
 
-@dataclass(frozen=True)
+@config_section(words=_WORDS)
 class ObstacleConfig:
     """Obstacle-ahead manoeuvre (thesis 8.4 future work; the combination of fig. 8.16).
 
@@ -349,63 +247,45 @@ class ObstacleConfig:
     idle. Heading and lateral displacement are dead-reckoned from the held commands.
     An obstacle seen again during pass restarts the offset, up to ``max_attempts``;
     beyond that, or with a centre tau at or below ``emergency_centre_tau_s``, it stops.
-
-    Attributes:
-        enabled: False = no manoeuvre: an obstacle scene is handled by Tau Balancing alone
-            (the thesis's behaviour), still stopping below the emergency tau.
-        offset: FIXED_YAW_RATE or SINGLE_WALL (Single Wall on the side away from the chosen
-            one, with set-point tau(t0) + offset_tau_delta_s, so the robot moves off-centre).
-        offset_yaw_rate_radps: Yaw rate of the offset, rad/s, > 0 (also the SINGLE_WALL
-            offset's saturation).
-        offset_heading_rad: Commanded heading change that ends the offset, radians, > 0.
-        hold_offset: Sense-Perceive-Act: hold a FIXED_YAW_RATE offset through one act phase
-            long enough to complete the heading change (as the reference tripled its act
-            phase), instead of interleaving sense phases; the offset is open-loop anyway.
-        offset_timeout_s: Longest offset, seconds, > 0.
-        offset_lateral_m: Lateral displacement the S-curve (offset, shift, return) aims
-            for, metres, >= 0: half the object's width, half the robot's, and a margin.
-            0 = no shift and no return: pass right after the offset, at the offset heading.
-        offset_tau_delta_s: SINGLE_WALL offset: set-point increase over tau(t0), seconds, > 0.
-        k_offset: SINGLE_WALL offset gain, rad/s per s, >= 0.
-        pass_s: Length of the pass state, seconds, >= 0.
-        max_attempts: Offsets tried for one obstacle before stopping, integer >= 1.
-        emergency_centre_tau_s: Obstacle with a centre tau at or below this: stop, and the
-            recovery takes over (``recovery.*``; latched until reset when it is off); the
-            robot never creeps towards a surface this close, seconds, >= 0.
-        default_side: Side to offset to when the side taus do not tell which has more room.
     """
 
     enabled: bool = True
-    offset: ObstacleOffset = ObstacleOffset.FIXED_YAW_RATE
-    offset_yaw_rate_radps: float = 1.0
-    offset_heading_rad: float = 0.8
+    """False = no manoeuvre: an obstacle scene is handled by Tau Balancing alone (the thesis's
+    behaviour), still stopping below the emergency tau."""
+    offset: Annotated[ObstacleOffset, Field(strict=False)] = ObstacleOffset.FIXED_YAW_RATE
+    """FIXED_YAW_RATE or SINGLE_WALL (Single Wall on the side away from the chosen one, with
+    set-point tau(t0) + offset_tau_delta_s, so the robot moves off-centre)."""
+    offset_yaw_rate_radps: Annotated[float, Field(gt=0.0, le=100.0)] = 1.0
+    """Yaw rate of the offset, rad/s (also the SINGLE_WALL offset's saturation)."""
+    offset_heading_rad: Annotated[float, Field(gt=0.0, le=2.0 * math.pi)] = 0.8
+    """Commanded heading change that ends the offset, radians."""
     hold_offset: bool = True
-    offset_timeout_s: float = 2.0
-    offset_lateral_m: float = 0.75
-    offset_tau_delta_s: float = 1.0
-    k_offset: float = 1.0
-    pass_s: float = 2.0
-    max_attempts: int = 2
-    emergency_centre_tau_s: float = 0.6
-    default_side: Side = Side.LEFT
+    """Sense-Perceive-Act: hold a FIXED_YAW_RATE offset through one act phase long enough to
+    complete the heading change (as the reference tripled its act phase), instead of interleaving
+    sense phases; the offset is open-loop anyway."""
+    offset_timeout_s: Annotated[float, Field(gt=0.0, le=600.0)] = 2.0
+    """Longest offset, seconds."""
+    offset_lateral_m: Annotated[float, Field(ge=0.0, le=100.0)] = 0.75
+    """Lateral displacement the S-curve (offset, shift, return) aims for, metres: half the
+    object's width, half the robot's, and a margin. 0 = no shift and no return: pass right after
+    the offset, at the offset heading."""
+    offset_tau_delta_s: Annotated[float, Field(gt=0.0, le=1000.0)] = 1.0
+    """SINGLE_WALL offset: set-point increase over tau(t0), seconds."""
+    k_offset: Annotated[float, Field(ge=0.0, le=100.0)] = 1.0
+    """SINGLE_WALL offset gain, rad/s per s."""
+    pass_s: Annotated[float, Field(ge=0.0, le=600.0)] = 2.0
+    """Length of the pass state, seconds."""
+    max_attempts: Annotated[int, Field(ge=1, le=100)] = 2
+    """Offsets tried for one obstacle before stopping."""
+    emergency_centre_tau_s: Annotated[float, Field(ge=0.0, le=1000.0)] = 0.6
+    """Obstacle with a centre tau at or below this: stop, and the recovery takes over
+    (``recovery.*``; latched until reset when it is off); the robot never creeps towards a surface
+    this close, seconds."""
+    default_side: Annotated[Side, Field(strict=False)] = Side.LEFT
+    """Side to offset to when the side taus do not tell which has more room."""
 
-    def __post_init__(self) -> None:
-        _check_bool(self, "enabled")
-        _check_enum(self, "offset", ObstacleOffset)
-        _check_float(self, "offset_yaw_rate_radps", lo=0.0, hi=100.0, lo_open=True)
-        _check_float(self, "offset_heading_rad", lo=0.0, hi=2.0 * math.pi, lo_open=True)
-        _check_bool(self, "hold_offset")
-        _check_float(self, "offset_timeout_s", lo=0.0, hi=600.0, lo_open=True)
-        _check_float(self, "offset_lateral_m", lo=0.0, hi=100.0)
-        _check_float(self, "offset_tau_delta_s", lo=0.0, hi=1000.0, lo_open=True)
-        _check_float(self, "k_offset", lo=0.0, hi=100.0)
-        _check_float(self, "pass_s", lo=0.0, hi=600.0)
-        _check_int(self, "max_attempts", lo=1, hi=100)
-        _check_float(self, "emergency_centre_tau_s", lo=0.0, hi=1000.0)
-        _check_enum(self, "default_side", Side)
 
-
-@dataclass(frozen=True)
+@config_section(words=_WORDS)
 class RecoveryConfig:
     """Leaving a stop, telling noise from an object ahead, and declaring the way blocked.
 
@@ -420,122 +300,83 @@ class RecoveryConfig:
     approached at a known speed comes nearer by the distance driven, perceive step after
     perceive step, while taus of features found in sensor noise (a uniform far view) jump at
     random (:mod:`taunav.control.centre`).
-
-    Attributes:
-        enabled: False = the old behaviour: a stop holds until reset (perception lost) or
-            for good (obstacle stopped), the robot waits for the time limit.
-        wait_s: Standing still after a stop before recovering, seconds, >= 0.
-        creep_speed_mps: Forward speed while creeping and reverse speed while backing off,
-            m/s, in (0, 0.5]. Slow enough that a sense window (``spa.alpha_s``) moves the
-            robot a few centimetres; taus sensed at this speed are scaled to the cruising
-            speed before any threshold applies.
-        creep_m: Longest forward creep per attempt, metres, >= 0 (0 = never creep).
-        back_off_m: Reverse distance per attempt, metres, in [0, 1]: there is no rear camera,
-            so the robot reverses blind, never farther than this.
-        turn_rad: Turn in place per attempt, radians, in (0, pi], towards the side that last
-            looked freer (else the side of the previous turn), never beyond a right angle
-            from the heading of the first stop: 0.785 (45 degrees) looks ahead, half left and
-            left (or right).
-        turn_rate_radps: Yaw rate of the turn in place, rad/s, > 0.
-        max_attempts: Recoveries (wait, creep, back off, turn) tried before the controller
-            declares the way blocked, integer >= 1. Attempts count from the first stop until
-            the robot has got ``progress_m`` past it.
-        progress_m: Displacement past the place of the first stop, along the heading the
-            robot had there (dead-reckoned), that proves a recovery worked: the attempt count
-            starts again from zero, metres, > 0. Driving back the way it came never counts.
-        stop_centre_tau_s: A surface across the path at or below this tau (scaled to the
-            cruising speed) outside an obstacle offset stops the robot (a dead end): a centre
-            tau confirmed by one more reading than ``confirm_count``, or both inner taus when
-            each is at most 1.25 times the far one beside it (a frontal wall reads about one
-            tau everywhere), seconds, >= 0 (0 = no stop ahead). A creep that sees such a
-            surface backs off. The default 1.6 s is 0.8 m at 0.5 m/s from the middle of the
-            sense phase: the front (0.26 m ahead of the camera) stays about 0.2 m clear after
-            one more Sense-Perceive-Act cycle of 0.33 m. (The robot never creeps when a
-            surface was within ``obstacle.emergency_centre_tau_s`` at the stop.)
-        clear_centre_tau_s: A creep hands back to the normal cycle only when no confirmed
-            centre tau (scaled to the cruising speed) is at or below this, seconds,
-            >= stop_centre_tau_s: at 3.5 s (1.75 m at 0.5 m/s), as far as the obstacle
-            scene looks, the normal cycle has room to act.
-        confirm_count: Centre readings (the latest and the ``track_memory`` before it) that
-            must agree with the distance driven for the centre to count as a surface close
-            ahead, integer >= 1 (1 = every reading counts: no plausibility test).
-        track_memory: Readings before the latest that the test compares it with, integer
-            in [1, 10] (2: one reading pulled off by noise does not hide a real surface).
-        track_tolerance_s: Absolute tolerance of the consistency test, seconds of tau at the
-            speed held while sensing (0.15 m at 0.5 m/s, 0.036 m while creeping), >= 0.
-        track_tolerance_fraction: Relative tolerance of the consistency test, a fraction of
-            the predicted distance, >= 0 (far readings are noisier).
     """
 
     enabled: bool = True
-    wait_s: float = 0.5
-    creep_speed_mps: float = 0.12
-    creep_m: float = 0.3
-    back_off_m: float = 0.3
-    turn_rad: float = 0.785
-    turn_rate_radps: float = 0.5
-    max_attempts: int = 3
-    progress_m: float = 1.0
-    stop_centre_tau_s: float = 1.6
-    clear_centre_tau_s: float = 3.5
-    confirm_count: int = 2
-    track_memory: int = 2
-    track_tolerance_s: float = 0.3
-    track_tolerance_fraction: float = 0.25
+    """False = the old behaviour: a stop holds until reset (perception lost) or for good (obstacle
+    stopped), the robot waits for the time limit."""
+    wait_s: Annotated[float, Field(ge=0.0, le=600.0)] = 0.5
+    """Standing still after a stop before recovering, seconds."""
+    creep_speed_mps: Annotated[float, Field(gt=0.0, le=0.5)] = 0.12
+    """Forward speed while creeping and reverse speed while backing off, m/s. Slow
+    enough that a sense window (``spa.alpha_s``) moves the robot a few centimetres; taus sensed at
+    this speed are scaled to the cruising speed before any threshold applies."""
+    creep_m: Annotated[float, Field(ge=0.0, le=10.0)] = 0.3
+    """Longest forward creep per attempt, metres (0 = never creep)."""
+    back_off_m: Annotated[float, Field(ge=0.0, le=1.0)] = 0.3
+    """Reverse distance per attempt, metres: there is no rear camera, so the robot
+    reverses blind, never farther than this."""
+    turn_rad: Annotated[float, Field(gt=0.0, le=math.pi)] = 0.785
+    """Turn in place per attempt, radians, towards the side that last looked freer
+    (else the side of the previous turn), never beyond a right angle from the heading of the first
+    stop: 0.785 (45 degrees) looks ahead, half left and left (or right)."""
+    turn_rate_radps: Annotated[float, Field(gt=0.0, le=10.0)] = 0.5
+    """Yaw rate of the turn in place, rad/s."""
+    max_attempts: Annotated[int, Field(ge=1, le=100)] = 3
+    """Recoveries (wait, creep, back off, turn) tried before the controller declares the way
+    blocked. Attempts count from the first stop until the robot has got
+    ``progress_m`` past it."""
+    progress_m: Annotated[float, Field(gt=0.0, le=100.0)] = 1.0
+    """Displacement past the place of the first stop, along the heading the robot had there
+    (dead-reckoned), that proves a recovery worked: the attempt count starts again from zero,
+    metres. Driving back the way it came never counts."""
+    stop_centre_tau_s: Annotated[float, Field(ge=0.0, le=1000.0)] = 1.6
+    """A surface across the path at or below this tau (scaled to the cruising speed) outside an
+    obstacle offset stops the robot (a dead end): a centre tau confirmed by one more reading than
+    ``confirm_count``, or both inner taus when each is at most 1.25 times the far one beside it (a
+    frontal wall reads about one tau everywhere), seconds (0 = no stop ahead). A creep that
+    sees such a surface backs off. The default 1.6 s is 0.8 m at 0.5 m/s from the middle of the
+    sense phase: the front (0.26 m ahead of the camera) stays about 0.2 m clear after one more
+    Sense-Perceive-Act cycle of 0.33 m. (The robot never creeps when a surface was within
+    ``obstacle.emergency_centre_tau_s`` at the stop.)"""
+    clear_centre_tau_s: Annotated[float, Field(ge=0.0, le=1000.0)] = 3.5
+    """A creep hands back to the normal cycle only when no confirmed centre tau (scaled to the
+    cruising speed) is at or below this, seconds, >= stop_centre_tau_s: at 3.5 s (1.75 m at 0.5
+    m/s), as far as the obstacle scene looks, the normal cycle has room to act."""
+    confirm_count: Annotated[int, Field(ge=1, le=100)] = 2
+    """Centre readings (the latest and the ``track_memory`` before it) that must agree with the
+    distance driven for the centre to count as a surface close ahead (1 = every
+    reading counts: no plausibility test)."""
+    track_memory: Annotated[int, Field(ge=1, le=10)] = 2
+    """Readings before the latest that the test compares it with (2: one
+    reading pulled off by noise does not hide a real surface)."""
+    track_tolerance_s: Annotated[float, Field(ge=0.0, le=100.0)] = 0.3
+    """Absolute tolerance of the consistency test, seconds of tau at the speed held while sensing
+    (0.15 m at 0.5 m/s, 0.036 m while creeping)."""
+    track_tolerance_fraction: Annotated[float, Field(ge=0.0, le=10.0)] = 0.25
+    """Relative tolerance of the consistency test, a fraction of the predicted distance (far
+    readings are noisier)."""
 
     def __post_init__(self) -> None:
-        _check_bool(self, "enabled")
-        _check_float(self, "wait_s", lo=0.0, hi=600.0)
-        _check_float(self, "creep_speed_mps", lo=0.0, hi=0.5, lo_open=True)
-        _check_float(self, "creep_m", lo=0.0, hi=10.0)
-        _check_float(self, "back_off_m", lo=0.0, hi=1.0)
-        _check_float(self, "turn_rad", lo=0.0, hi=math.pi, lo_open=True)
-        _check_float(self, "turn_rate_radps", lo=0.0, hi=10.0, lo_open=True)
-        _check_int(self, "max_attempts", lo=1, hi=100)
-        _check_float(self, "progress_m", lo=0.0, hi=100.0, lo_open=True)
-        _check_float(self, "stop_centre_tau_s", lo=0.0, hi=1000.0)
-        _check_float(self, "clear_centre_tau_s", lo=0.0, hi=1000.0)
         _check_order(self, "stop_centre_tau_s", "clear_centre_tau_s")
-        _check_int(self, "confirm_count", lo=1, hi=100)
-        _check_int(self, "track_memory", lo=1, hi=10)
-        _check_float(self, "track_tolerance_s", lo=0.0, hi=100.0)
-        _check_float(self, "track_tolerance_fraction", lo=0.0, hi=10.0)
 
 
-@dataclass(frozen=True)
+@config_section(words=_WORDS)
 class ControllerConfig:
-    """Everything the Sense-Perceive-Act controller is tuned by.
-
-    Attributes:
-        spa: Sense-Perceive-Act timing and speed.
-        laws: Gains, set-points and saturation of the motion primitives.
-        scene: Scene classification thresholds and hysteresis.
-        safety: Stop conditions and clock handling.
-        obstacle: Obstacle-ahead manoeuvre.
-        recovery: Leaving a stop, phantom centre readings, declaring the way blocked.
-    """
+    """Everything the Sense-Perceive-Act controller is tuned by."""
 
     spa: SpaConfig = field(default_factory=SpaConfig)
+    """Sense-Perceive-Act timing and speed."""
     laws: LawsConfig = field(default_factory=LawsConfig)
+    """Gains, set-points and saturation of the motion primitives."""
     scene: SceneConfig = field(default_factory=SceneConfig)
+    """Scene classification thresholds and hysteresis."""
     safety: SafetyConfig = field(default_factory=SafetyConfig)
+    """Stop conditions and clock handling."""
     obstacle: ObstacleConfig = field(default_factory=ObstacleConfig)
+    """Obstacle-ahead manoeuvre."""
     recovery: RecoveryConfig = field(default_factory=RecoveryConfig)
-
-    def __post_init__(self) -> None:
-        sections = {
-            "spa": SpaConfig,
-            "laws": LawsConfig,
-            "scene": SceneConfig,
-            "safety": SafetyConfig,
-            "obstacle": ObstacleConfig,
-            "recovery": RecoveryConfig,
-        }
-        for name, kind in sections.items():
-            value = getattr(self, name)
-            if not isinstance(value, kind):
-                msg = f"ControllerConfig.{name}: expected {kind.__name__}, got {value!r}"
-                raise ConfigError(msg)
+    """Leaving a stop, phantom centre readings, declaring the way blocked."""
 
 
 def at_speed(config: ControllerConfig, speed_mps: float) -> ControllerConfig:

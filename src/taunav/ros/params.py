@@ -3,7 +3,8 @@
 Every tunable of a node is a dotted configuration key, the same key ``taunav run --set`` takes
 (``spa.alpha_s``, ``perception.max_features``, ``robot.speed_mps``, ...), plus two node options
 (:class:`NodeOptions`, keys ``node.*``). :data:`NODE_PARAMETERS` lists them per node as
-:class:`ParamSpec` (name, default, description from the dataclass docstrings, ROS type); both
+:class:`ParamSpec` (name, default, description and range from the configuration's schema,
+:mod:`taunav.config.section`, ROS type); both
 adapters declare exactly these (ROS 2 keeps the dots; ROS 1 puts them under the private
 namespace). :func:`apply_parameters` validates a change by building the new configuration with
 :func:`taunav.config.apply_overrides` and reconfigures the core only if it is valid; otherwise it
@@ -27,6 +28,7 @@ from types import MappingProxyType
 from typing import TYPE_CHECKING, Any, Final, Protocol
 
 from taunav.config import RunConfig, apply_overrides, config_keys
+from taunav.config.section import field_description, field_range, is_section
 from taunav.errors import ConfigError, did_you_mean
 
 if TYPE_CHECKING:
@@ -102,7 +104,7 @@ class ParamSpec:
         name: Dotted configuration key, e.g. ``spa.alpha_s``.
         default: Default value in its ROS form: enums by value (a string), tuples of scalars,
             None for an optional key that is not set.
-        description: What it is, with units (from the configuration dataclass's docstring).
+        description: What it is, with units and range (from the configuration's schema).
         type: ROS parameter type.
         choices: Allowed strings of an enum-valued parameter (empty otherwise).
     """
@@ -182,6 +184,17 @@ def _attribute_docs(cls: type) -> dict[str, str]:
     return {name: _plain(text) for name, text in entries.items()}
 
 
+def _schema_description(cls: type, name: str) -> str | None:
+    """A section field's description with its range (``... Range: (0, 60].``); None if none."""
+    if not is_section(cls):
+        return None
+    text = " ".join(field_description(cls, name).split())
+    if not text:
+        return None
+    rng = field_range(cls, name)
+    return _plain(f"{text} Range: {rng}." if rng else text)
+
+
 def _plain(text: str) -> str:
     """Docstring markup out: ``x`` -> x, :class:`~a.B` -> B."""
     text = re.sub(r":\w+:`~?(?:[\w.]*\.)?([\w]+)`", r"\1", text)
@@ -241,7 +254,8 @@ def _spec(root: _Root, key: str) -> ParamSpec:
     local = key.removeprefix("node.")
     value, hint, owner = _leaf(tree, local)
     kind, choices = _param_type(key, hint)
-    description = _attribute_docs(owner).get(local.rsplit(".", 1)[-1], key)
+    name = local.rsplit(".", 1)[-1]
+    description = _schema_description(owner, name) or _attribute_docs(owner).get(name, key)
     return ParamSpec(key, _ros_value(value, kind), description, kind, choices)
 
 
@@ -309,7 +323,7 @@ def option_table(options: type) -> tuple[ParamSpec, ...]:
     for field in dataclasses.fields(default):
         value, hint, _ = _leaf(default, field.name)
         kind, choices = _param_type(field.name, hint)
-        description = docs.get(field.name, field.name)
+        description = _schema_description(options, field.name) or docs.get(field.name, field.name)
         specs.append(ParamSpec(field.name, _ros_value(value, kind), description, kind, choices))
     return tuple(specs)
 
