@@ -3,17 +3,16 @@
 # their positions (radius 0.3 m, mesh not available), three filler trees in the bend so the outer
 # side has no gap; the truss_bridge mesh at (-1.726, 6.173), yaw 0.820 rad, is approximated by two
 # 2 m railings 3.2 m apart along the model's y axis (heading 137 deg; the tree line leads into it),
-# 16.5 m long. The two people (person_standing, person_walking) are left out: moving people are
-# future work in the thesis. Floor uniform.
+# 16.5 m long. The railings are boxes 0.1 m thick (inner faces 3.2 m apart), not walls: a wall
+# has no thickness, so its end seen edge-on has no image at all, and a robot standing on the
+# railing's line behind its end saw nothing there and hit it (indoor suite, seed 6). The two
+# people (person_standing, person_walking) are left out: moving people are future work in the
+# thesis. Floor uniform.
 name: bridge
-description: 'Realistic: a row of trees on the right only, bending left into a truss bridge (two 2 m railings, 3.2 m apart) (thesis fig. 8.9; positions of bridge_tree.world)'
-walls:
-- points: [[5.581, 1.546], [-6.485, 12.8]]
-  height_m: 2.0
-  texture: {kind: noise, scale_m: 0.12, seed: 14}
-- points: [[3.399, -0.794], [-8.668, 10.46]]
-  height_m: 2.0
-  texture: {kind: noise, scale_m: 0.12, seed: 15}
+description: 'Realistic: a row of trees on the right only, bending left into a truss bridge (two 2 m railings, 0.1 m thick, 3.2 m apart) (thesis fig. 8.9; positions of bridge_tree.world)'
+boxes:
+- {center: [-0.4179, 7.2096], size_m: [16.5, 0.1], yaw_deg: 136.994, height_m: 2.0, texture: {kind: noise, scale_m: 0.12, seed: 14}}
+- {center: [-2.6686, 4.7964], size_m: [16.5, 0.1], yaw_deg: 136.994, height_m: 2.0, texture: {kind: noise, scale_m: 0.12, seed: 15}}
 pillars:
 - {center: [9.003, -9.845], radius_m: 0.3, height_m: 4.5, texture: {kind: noise, scale_m: 0.08, seed: 1}}
 - {center: [9.024, -7.961], radius_m: 0.3, height_m: 4.5, texture: {kind: noise, scale_m: 0.08, seed: 2}}
