@@ -37,6 +37,8 @@ REGION_NAMES: Final = ("far_left", "left", "centre", "right", "far_right")
 #: Value of a missing region tau on the wire (TauValues.msg, thesis ch. 5.2).
 WIRE_MISSING: Final = -1.0
 
+_NO_SPREAD: Final = (math.nan, math.nan, math.nan, math.nan, math.nan)
+
 
 def _as_1d_float(name: str, value: npt.ArrayLike) -> FloatArray:
     array = np.asarray(value, dtype=np.float64)
@@ -111,6 +113,10 @@ class RoiTaus:
         far_right: Seconds, NaN when missing.
         counts: Features that contributed per region, in REGION_NAMES order (after trimming).
         stamp_s: Stamp of the newest frame that contributed.
+        spreads_s: Standard deviation of the samples each region's tau averages (after
+            trimming), seconds, REGION_NAMES order, NaN where the region is missing or the
+            spread is unknown (a tau from the wire). With ``counts`` the region's confidence:
+            its standard error is ``spread / sqrt(count)``.
     """
 
     far_left: float = math.nan
@@ -120,6 +126,7 @@ class RoiTaus:
     far_right: float = math.nan
     counts: tuple[int, int, int, int, int] = field(default=(0, 0, 0, 0, 0))
     stamp_s: float = 0.0
+    spreads_s: tuple[float, float, float, float, float] = field(default=_NO_SPREAD)
 
     def __post_init__(self) -> None:
         for name in REGION_NAMES:
@@ -128,6 +135,14 @@ class RoiTaus:
                 msg = f"RoiTaus.{name}: expected a finite value or NaN, got {value}"
                 raise InputError(msg)
             object.__setattr__(self, name, value)
+        spreads = tuple(float(v) for v in self.spreads_s)
+        if len(spreads) != len(REGION_NAMES) or any(math.isinf(v) or v < 0.0 for v in spreads):
+            msg = (
+                f"RoiTaus.spreads_s: expected {len(REGION_NAMES)} values >= 0 or NaN, "
+                f"got {self.spreads_s!r}"
+            )
+            raise InputError(msg)
+        object.__setattr__(self, "spreads_s", spreads)
 
     @classmethod
     def missing(cls, *, stamp_s: float = 0.0) -> RoiTaus:
@@ -141,14 +156,26 @@ class RoiTaus:
         *,
         counts: tuple[int, int, int, int, int] = (0, 0, 0, 0, 0),
         stamp_s: float = 0.0,
+        spreads_s: npt.ArrayLike | None = None,
     ) -> RoiTaus:
-        """Build from a length-5 array in REGION_NAMES order (NaN = missing)."""
+        """Build from a length-5 array in REGION_NAMES order (NaN = missing).
+
+        ``spreads_s``: length 5, REGION_NAMES order, NaN = unknown; None = all unknown.
+        """
         values = np.asarray(taus_s, dtype=np.float64).reshape(-1)
         if values.size != len(REGION_NAMES):
             msg = f"RoiTaus: expected {len(REGION_NAMES)} values, got {values.size}"
             raise InputError(msg)
         fl, lt, ce, rt, fr = (float(v) for v in values)
-        return cls(fl, lt, ce, rt, fr, counts=counts, stamp_s=stamp_s)
+        spreads = _NO_SPREAD
+        if spreads_s is not None:
+            given = np.asarray(spreads_s, dtype=np.float64).reshape(-1)
+            if given.size != len(REGION_NAMES):
+                msg = f"RoiTaus: expected {len(REGION_NAMES)} spreads, got {given.size}"
+                raise InputError(msg)
+            sfl, slt, sce, srt, sfr = (float(v) for v in given)
+            spreads = (sfl, slt, sce, srt, sfr)
+        return cls(fl, lt, ce, rt, fr, counts=counts, stamp_s=stamp_s, spreads_s=spreads)
 
     @classmethod
     def from_wire(

@@ -147,3 +147,21 @@ def test_property_no_nan_inf_and_counts_add_up(n_frames, data):
         assert math.isnan(tau) == (count < 3)
     roi = acc.result()
     assert not np.isinf(roi.as_array()).any()
+
+
+def test_spread_is_the_std_of_the_samples_the_tau_averages():
+    # Twenty taus 1, 2, ..., 20 s; the default 15 % trim drops int(0.15 * 20) = 3 per end, so
+    # 4..17 remain: mean 10.5 s and population std sqrt((14**2 - 1) / 12) = sqrt(16.25) s.
+    # Regions without samples have no spread.
+    result = roi_taus_from_flow(left_field(np.arange(1.0, 21.0), stamp_s=0.1))
+    assert result.left == pytest.approx(10.5)
+    assert result.counts[1] == 14
+    assert result.spreads_s[1] == pytest.approx(math.sqrt(16.25))
+    assert all(math.isnan(result.spreads_s[i]) for i in (0, 2, 3, 4))
+
+
+def test_spread_of_a_region_below_the_count_is_missing_like_its_tau():
+    # Five samples are below min_count (10): the tau is missing, so is its spread.
+    result = roi_taus_from_flow(left_field([1.0, 2.0, 3.0, 4.0, 5.0], stamp_s=0.1))
+    assert math.isnan(result.left)
+    assert math.isnan(result.spreads_s[1])

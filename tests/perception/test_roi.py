@@ -17,7 +17,7 @@ from taunav.perception import (
     trim_sorted,
     trimmed_mean,
 )
-from taunav.types import REGION_NAMES, FlowField
+from taunav.types import REGION_NAMES, FlowField, RoiTaus
 
 from .synth import expansion_field
 
@@ -163,6 +163,27 @@ def test_eight_as_five_pins_the_count_weighted_pooling() -> None:
     assert math.isnan(roi.far_right)
     assert roi.counts == (40, 12, 20, 15, 0)
     assert roi.stamp_s == 1.5
+
+
+def test_eight_as_five_pools_the_spread_of_the_union() -> None:
+    # far_left = far_left (2 s, spread 1 s, 10 samples) + mid_left (4 s, spread 0, 30 samples):
+    # pooled mean 3.5 s; variance (10 (1 + 1.5**2) + 30 (0 + 0.5**2)) / 40 = (32.5 + 7.5) / 40
+    # = 1, so the spread is 1 s. A region with one valid part keeps that part's spread.
+    taus = np.array([2.0, 4.0, 3.0, math.nan, 6.0, 5.0, math.nan, math.nan])
+    spreads = np.array([1.0, 0.0, 0.25, math.nan, 0.5, 0.75, math.nan, math.nan])
+    regions = RegionTaus(EIGHT, taus, (10, 30, 12, 3, 20, 15, 4, 0), (10, 30, 12, 3, 20, 15, 4, 0),
+                         spread_s=spreads)  # fmt: skip
+    roi = regions.to_roi_taus()
+    assert roi.spreads_s[0] == pytest.approx(1.0)
+    assert roi.spreads_s[1:4] == (0.25, 0.5, 0.75)
+    assert math.isnan(roi.spreads_s[4])
+
+
+def test_spread_must_be_finite_and_not_negative() -> None:
+    with pytest.raises(InputError, match="spread_s"):
+        RegionTaus(("a",), np.array([1.0]), (10,), (10,), spread_s=np.array([-1.0]))
+    with pytest.raises(InputError, match="spreads_s"):
+        RoiTaus(spreads_s=(math.inf, 0.0, 0.0, 0.0, 0.0))
 
 
 def test_eight_as_five_only_for_the_eight_columns_in_order() -> None:

@@ -220,5 +220,6 @@ def read_centre(
         and not math.isnan(taus.centre)
         and classify_scene(taus, config=scene) is Scene.OBSTACLE
     ):
-        taus = replace(taus, centre=math.nan)
+        fl, lt, _, rt, fr = taus.spreads_s
+        taus = replace(taus, centre=math.nan, spreads_s=(fl, lt, math.nan, rt, fr))
     return CentreReading(taus=taus, centre_s=centre_s, ahead_s=ahead_s)

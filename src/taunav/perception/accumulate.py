@@ -237,6 +237,7 @@ class TauAccumulator:
         start_s = self._frames[0].stamp_s
         early = [f.stamp_s - start_s < cfg.early_window_s for f in self._frames]
         taus = []
+        spreads = []
         counts = []
         n_samples = []
         groups = ((True, cfg.early_trim_fraction), (False, cfg.trim_fraction))
@@ -257,7 +258,9 @@ class TauAccumulator:
             remaining = np.concatenate(kept) if kept else np.empty(0)
             counts.append(int(remaining.size))
             n_samples.append(total)
-            taus.append(float(np.mean(remaining)) if remaining.size >= cfg.min_count else math.nan)
+            valid = remaining.size >= cfg.min_count
+            taus.append(float(np.mean(remaining)) if valid else math.nan)
+            spreads.append(float(np.std(remaining)) if valid else math.nan)
         return RegionTaus(
             names,
             np.asarray(taus, dtype=np.float64),
@@ -266,6 +269,7 @@ class TauAccumulator:
             n_dropped=sum(f.n_dropped for f in self._frames),
             n_outside=sum(f.n_outside for f in self._frames),
             stamp_s=self._frames[-1].stamp_s,
+            spread_s=np.asarray(spreads, dtype=np.float64),
         )
 
     def result(self) -> RoiTaus:

@@ -339,6 +339,8 @@ class RegionTaus:
         n_dropped: Features whose tau was undefined (zero or non-finite flow), over the window.
         n_outside: Features with a tau that no region holds, over the window.
         stamp_s: Stamp of the newest frame that contributed.
+        spread_s: Shape (R,), standard deviation of the samples each region's tau averages
+            (after trimming), seconds, NaN where the tau is missing; None = all NaN.
     """
 
     names: tuple[str, ...]
@@ -348,6 +350,7 @@ class RegionTaus:
     n_dropped: int = 0
     n_outside: int = 0
     stamp_s: float = 0.0
+    spread_s: FloatArray | None = None
     _index: dict[str, int] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -360,6 +363,18 @@ class RegionTaus:
         if not (len(self.names) == taus.size == len(self.counts) == len(self.n_samples)):
             msg = "RegionTaus: names, tau_s, counts and n_samples must have one length"
             raise InputError(msg)
+        if self.spread_s is None:
+            spreads = np.full(taus.size, math.nan)
+        else:
+            spreads = np.array(self.spread_s, dtype=np.float64).reshape(-1)
+        if spreads.size != taus.size or np.isinf(spreads).any() or (spreads < 0.0).any():
+            msg = (
+                f"RegionTaus.spread_s: expected {taus.size} values >= 0 or NaN, "
+                f"got {spreads.tolist()}"
+            )
+            raise InputError(msg)
+        spreads.setflags(write=False)
+        object.__setattr__(self, "spread_s", spreads)
         object.__setattr__(self, "_index", {n: i for i, n in enumerate(self.names)})
 
     def __getitem__(self, name: str) -> float:
@@ -375,6 +390,12 @@ class RegionTaus:
         index = self._index.get(name)
         return 0 if index is None else self.counts[index]
 
+    def spread(self, name: str) -> float:
+        """Spread (:attr:`spread_s`) of region ``name``, seconds (NaN for an unknown name)."""
+        index = self._index.get(name)
+        spreads = self.spread_s
+        return math.nan if index is None or spreads is None else float(spreads[index])
+
     def to_roi_taus(self) -> RoiTaus:
         """The five canonical regions (REGION_NAMES) the controller acts on.
 
@@ -384,25 +405,41 @@ class RegionTaus:
         outer regions), the inner pair left / right, the centre centre_left + centre_right.
         Each canonical tau is then the count-weighted mean of its parts' valid taus (their
         trimmed means weighted by the samples each kept, a missing part left out; missing if
-        no part is valid), and its count the sum of the valid parts' counts. Any other layout:
-        the regions of those names, a region the layout lacks missing.
+        no part is valid), its count the sum of the valid parts' counts and its spread that
+        of the union of their samples (within-part variances plus the parts' spread about the
+        pooled mean). Any other layout: the regions of those names, a region the layout lacks
+        missing.
         """
         if self.names == _EIGHT_NAMES:
-            taus, counts = [], []
+            taus, counts, spreads = [], [], []
             for name in REGION_NAMES:
-                tau_s, count = self._pooled(EIGHT_AS_FIVE[name])
+                tau_s, count, spread_s = self._pooled(EIGHT_AS_FIVE[name])
                 taus.append(tau_s)
                 counts.append(count)
+                spreads.append(spread_s)
             fl, lt, ce, rt, fr = counts
-            return RoiTaus.from_array(taus, counts=(fl, lt, ce, rt, fr), stamp_s=self.stamp_s)
+            return RoiTaus.from_array(
+                taus, counts=(fl, lt, ce, rt, fr), stamp_s=self.stamp_s, spreads_s=spreads
+            )
         values = [self[n] if n in self._index else math.nan for n in REGION_NAMES]
         fl, lt, ce, rt, fr = (self.count(n) for n in REGION_NAMES)
-        return RoiTaus.from_array(values, counts=(fl, lt, ce, rt, fr), stamp_s=self.stamp_s)
+        return RoiTaus.from_array(
+            values,
+            counts=(fl, lt, ce, rt, fr),
+            stamp_s=self.stamp_s,
+            spreads_s=[self.spread(n) for n in REGION_NAMES],
+        )
 
-    def _pooled(self, parts: tuple[str, ...]) -> tuple[float, int]:
-        """Count-weighted mean of the valid taus of ``parts`` and the sum of their counts."""
-        valid = [(self[p], self.count(p)) for p in parts if not math.isnan(self[p])]
-        total = sum(count for _, count in valid)
+    def _pooled(self, parts: tuple[str, ...]) -> tuple[float, int, float]:
+        """Count-weighted mean of the valid taus of ``parts``, their count and joint spread."""
+        valid = [(self[p], self.count(p), self.spread(p)) for p in parts if not math.isnan(self[p])]
+        total = sum(count for _, count, _ in valid)
         if not valid or total <= 0:
-            return math.nan, 0
-        return sum(tau_s * count for tau_s, count in valid) / total, total
+            return math.nan, 0, math.nan
+        mean_s = sum(tau_s * count for tau_s, count, _ in valid) / total
+        # The variance of a union of samples: each part's own variance about its mean plus its
+        # mean's offset from the pooled one, weighted by its count.
+        variance = sum(
+            count * (spread_s**2 + (tau_s - mean_s) ** 2) for tau_s, count, spread_s in valid
+        )
+        return mean_s, total, math.sqrt(variance / total)
