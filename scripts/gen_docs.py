@@ -392,8 +392,9 @@ def render_cli() -> str:
 
 def _field_docs(cls: type) -> dict[str, str]:
     """{field: its description} of a section, from its schema (the docstring under each field)."""
-    if not is_section(cls):  # not yet migrated
-        return _split_docstring(cls)[1]
+    if not is_section(cls):
+        msg = f"scripts/gen_docs.py: {cls.__qualname__} is not a taunav.config.section class"
+        raise SystemExit(msg)
     return {name: _markdown(field_description(cls, name)) for name in section_fields(cls)}
 
 
@@ -444,16 +445,15 @@ def _type_text(hint: Any) -> str:  # noqa: PLR0911  # one return per kind of typ
 
 
 def _with_range(type_text: str, range_text: str) -> str:
-    """``float in (0, 60]``, ``float > 0``, ``list of int, >= 1 each``; the type without a range."""
+    """``float in (0, 60]``, ``float > 0 or null``, ``list of int, >= 1 each``."""
     if not range_text:
         return type_text
+    base, null, _ = type_text.partition(" or null")
     if range_text[0] in "([":
-        return f"{type_text} in {range_text}"
-    return (
-        f"{type_text}, {range_text}"
-        if type_text.startswith("list")
-        else f"{type_text} {range_text}"
-    )
+        text = f"{base} in {range_text}"
+    else:
+        text = f"{base}, {range_text}" if base.startswith("list") else f"{base} {range_text}"
+    return f"{text} or null" if null else text
 
 
 def _value_text(value: object) -> str:

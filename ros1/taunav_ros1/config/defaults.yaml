@@ -7,44 +7,44 @@ taunav_flow:
   perception:
     detector: orb  # ORB (default, thesis), FAST or SHI_TOMASI.
     exposure_compensation: true  # TRACKED: before LK, scale each frame to the previous frame's mean gray level, so that an auto-exposure change between the two (a global gain) is not read as motion. LK assumes constant brightness; an 8 % gain step biases the flow of every edge.
-    fast_threshold: 20  # FAST (and ORB's internal FAST) intensity threshold, 1-254.
+    fast_threshold: 20  # FAST (and ORB's internal FAST) intensity threshold. Range: [1, 254].
     fb_check: local  # TRACKED: kind of forward-backward check (FbCheck).
-    fb_threshold_px: 0.5  # TRACKED: largest forward-backward error kept, > 0.
-    flow_significance: 3.0  # TRACKED: drop a feature whose displacement from the previous frame is less than this many standard deviations of LK's error at its window (from the noise sigma and the window's texture: NOISE_FLOW_STD x sigma / sqrt(min eigenvalue)). Such a displacement cannot tell a far point from a still one, and the noise only adds to its length, so its tau would read too small: the phantom centre taus of a far view. 0 = off. Default 3 (a still feature passes in 1.1 % of frames).
-    flow_span_s: 0.1  # TRACKED: report each feature's mean velocity over up to this many seconds of its track (since the view last changed how it moves), not its displacement from the previous frame alone. Image noise moves the position LK finds for a feature by a fraction of a pixel on each frame; over a span of k frames the true displacement grows k-fold and that error hardly at all, so a slowly moving feature (the far centre, an object a few metres ahead) stands out of the noise and its tau is no longer shortened by it. The span restarts for every track when the flow of the tracks as a whole changes by more than the noise (a turn starts or ends, the robot stops): the mean is only of one steady motion, such as a Sense-Perceive-Act sense phase. The mean velocity belongs to the middle of the span, so a tau read from it is about the span late. Not with derotation=imu: the rotational flow it removes is that at a feature's current position, not the mean along its span. 0 = one frame, as the thesis. Default 0.1 s (6 frames at 60 Hz).
-    # lk_epsilon_px:  # None = 0.03 in both modes (the reference's value).
-    # lk_max_iterations:  # None = 10 in both modes (the reference's value).
-    # lk_max_level:  # OpenCV maxLevel; None = 3 in both modes (the reference's value).
-    lk_min_eig_threshold: 0.0001  # OpenCV minEigThreshold: LK gives up on a feature whose window has too little texture (OpenCV's default 1e-4).
-    # lk_window_px:  # LK window side; None = the mode's default (thesis 15, tracked 9).
-    max_features: [250, 150, 250]  # Feature budget per vertical strip, left to right; its length is the number of equal-width strips. Default (250, 150, 250), thesis fig. 5.1.
-    min_distance_px: 5  # TRACKED: new features keep at least this Chebyshev distance from existing tracks; SHI_TOMASI also uses it as minDistance between corners.
+    fb_threshold_px: 0.5  # TRACKED: largest forward-backward error kept. Range: > 0.
+    flow_significance: 3.0  # TRACKED: drop a feature whose displacement from the previous frame is less than this many standard deviations of LK's error at its window (from the noise sigma and the window's texture: NOISE_FLOW_STD x sigma / sqrt(min eigenvalue)). Such a displacement cannot tell a far point from a still one, and the noise only adds to its length, so its tau would read too small: the phantom centre taus of a far view. 0 = off. Default 3 (a still feature passes in 1.1 % of frames). Range: [0, 1000].
+    flow_span_s: 0.1  # TRACKED: report each feature's mean velocity over up to this many seconds of its track (since the view last changed how it moves), not its displacement from the previous frame alone. Image noise moves the position LK finds for a feature by a fraction of a pixel on each frame; over a span of k frames the true displacement grows k-fold and that error hardly at all, so a slowly moving feature (the far centre, an object a few metres ahead) stands out of the noise and its tau is no longer shortened by it. The span restarts for every track when the flow of the tracks as a whole changes by more than the noise (a turn starts or ends, the robot stops): the mean is only of one steady motion, such as a Sense-Perceive-Act sense phase. The mean velocity belongs to the middle of the span, so a tau read from it is about the span late. Not with derotation=imu: the rotational flow it removes is that at a feature's current position, not the mean along its span. 0 = one frame, as the thesis. Default 0.1 s (6 frames at 60 Hz). Range: [0, 1000].
+    # lk_epsilon_px:  # None = 0.03 in both modes (the reference's value). Range: > 0.
+    # lk_max_iterations:  # None = 10 in both modes (the reference's value). Range: [1, 10000].
+    # lk_max_level:  # OpenCV maxLevel; None = 3 in both modes (the reference's value). Range: [0, 10].
+    lk_min_eig_threshold: 0.0001  # OpenCV minEigThreshold: LK gives up on a feature whose window has too little texture (OpenCV's default 1e-4). Range: > 0.
+    # lk_window_px:  # LK window side; None = the mode's default (thesis 15, tracked 9). Range: [3, 255].
+    max_features: [250, 150, 250]  # Feature budget per vertical strip, left to right; its length is the number of equal-width strips. Default (250, 150, 250), thesis fig. 5.1. Range: >= 1 each.
+    min_distance_px: 5  # TRACKED: new features keep at least this Chebyshev distance from existing tracks; SHI_TOMASI also uses it as minDistance between corners. Range: [0, 1000].
     mode: tracked  # THESIS (re-detect every frame) or TRACKED (keep tracks; default).
-    noise_eig_factor: 3.0  # TRACKED: LK drops a feature whose window's texture is not clearly above the noise's: minEigThreshold is raised to this factor times the smallest eigenvalue a window of pure noise gives (NOISE_MIN_EIG_PER_GRAY2 x sigma^2; its 99th percentile is 2x that). Such windows are corners the detector found in the noise of a uniform surface, and their random flow gives small, phantom taus. 0 = off. Default 3.
-    noise_fast_factor: 6.0  # TRACKED, ORB and FAST: the detector's intensity threshold is raised to at least this factor times the noise sigma, so that it does not spend its budget on noise corners LK would drop. 0 = off. Default 6.
-    # noise_std_gray:  # The camera's pixel noise, standard deviation in gray levels, >= 0; None (default) = measured on every frame (:func:`~taunav.perception.noise. estimate_noise_std`). It sets the two noise floors below.
-    orb_levels: 8  # ORB: pyramid levels of the detector (OpenCV nlevels), 1-16; default 8, OpenCV's and the reference's value. Fewer levels detect faster and find fewer coarse-scale features.
-    redetect_fraction: 0.5  # TRACKED: re-detect a strip when it holds fewer tracks than this fraction of its budget; in (0, 1].
-    redetect_interval_frames: 10  # TRACKED: a strip below redetect_fraction of its budget that still holds at least redetect_fraction of the tracks its last detection left it with (the texture there cannot fill the budget) is topped up only every this many frames; 1 = on every frame it is low. Sparse textures (the thesis's p = 0.05 walls) keep every strip below half its budget, and detecting there on every frame costs a full detector pass for a handful of new features.
-    shi_tomasi_quality: 0.01  # SHI_TOMASI qualityLevel, in (0, 1).
+    noise_eig_factor: 3.0  # TRACKED: LK drops a feature whose window's texture is not clearly above the noise's: minEigThreshold is raised to this factor times the smallest eigenvalue a window of pure noise gives (NOISE_MIN_EIG_PER_GRAY2 x sigma^2; its 99th percentile is 2x that). Such windows are corners the detector found in the noise of a uniform surface, and their random flow gives small, phantom taus. 0 = off. Default 3. Range: [0, 1000].
+    noise_fast_factor: 6.0  # TRACKED, ORB and FAST: the detector's intensity threshold is raised to at least this factor times the noise sigma, so that it does not spend its budget on noise corners LK would drop. 0 = off. Default 6. Range: [0, 1000].
+    # noise_std_gray:  # The camera's pixel noise, standard deviation in gray levels; None (default) = measured on every frame (:func:`~taunav.perception.noise. estimate_noise_std`). It sets the two noise floors below. Range: [0, 1000].
+    orb_levels: 8  # ORB: pyramid levels of the detector (OpenCV nlevels); default 8, OpenCV's and the reference's value. Fewer levels detect faster and find fewer coarse-scale features. Range: [1, 16].
+    redetect_fraction: 0.5  # TRACKED: re-detect a strip when it holds fewer tracks than this fraction of its budget; in (0, 1]. Range: (0, 1].
+    redetect_interval_frames: 10  # TRACKED: a strip below redetect_fraction of its budget that still holds at least redetect_fraction of the tracks its last detection left it with (the texture there cannot fill the budget) is topped up only every this many frames; 1 = on every frame it is low. Sparse textures (the thesis's p = 0.05 walls) keep every strip below half its budget, and detecting there on every frame costs a full detector pass for a handful of new features. Range: [1, 1000000].
+    shi_tomasi_quality: 0.01  # SHI_TOMASI qualityLevel. Range: (0, 1).
   ros:
     image_transport: raw  # raw (sensor_msgs/Image) or compressed (CompressedImage on <image topic>/compressed). Read at start.
 taunav_tau:
   layout: reference  # Region layout preset.
   node:
     undistort: false  # Undistort feature positions with the camera's distortion coefficients (CameraInfo d or the calibration YAML) before tau (tau_computation, combined).
-    yaw_rate_max_age_s: 0.2  # With perception.derotation = imu, the oldest yaw-rate sample a frame may use, seconds after the sample's stamp, > 0: a frame whose interval holds no sample takes the latest one (an odometry slower than the camera) if it is at most this old; otherwise, or before any, the frame is used without derotation and the node warns (tau_computation, combined).
+    yaw_rate_max_age_s: 0.2  # With perception.derotation = imu, the oldest yaw-rate sample a frame may use, seconds after the sample's stamp: a frame whose interval holds no sample takes the latest one (an odometry slower than the camera) if it is at most this old; otherwise, or before any, the frame is used without derotation and the node warns (tau_computation, combined). Range: > 0.
   perception:
     derotation: none  # NONE (default) or IMU: remove the rotational flow predicted from the measured yaw rate and the camera intrinsics from each feature's flow before tau (Derotation; the Tau stage applies it, the tracker ignores it).
   ros:
     use_camera_info: true  # Take the principal point from sensor_msgs/CameraInfo when published.
     yaw_rate_source: imu  # With perception.derotation = imu, where the yaw rate comes from: imu (sensor_msgs/Imu angular_velocity.z on /imu/data, mounted z up) or odom (nav_msgs/Odometry twist.twist.angular.z on /odom); topics remappable. Subscribed only while derotation is imu. Read at start.
   tau:
-    early_trim_fraction: 0.3  # Trim fraction of the early samples, in [0, 0.5).
-    early_window_s: 0.0  # Samples whose frame stamp lies less than this after the first frame of the window are trimmed with early_trim_fraction instead (thesis 5.2: taus at the start of the sense phase still carry rotation). 0 disables it. >= 0.
+    early_trim_fraction: 0.3  # Trim fraction of the early samples. Range: [0, 0.5).
+    early_window_s: 0.0  # Samples whose frame stamp lies less than this after the first frame of the window are trimmed with early_trim_fraction instead (thesis 5.2: taus at the start of the sense phase still carry rotation). 0 disables it. >= 0. Range: >= 0.
     feature_position: current  # Where each feature's p is measured: CURRENT (thesis) or PREVIOUS frame (see FeaturePosition).
-    min_count: 10  # A region needs at least this many samples left after trimming, else its tau is missing (NaN). >= 1.
-    trim_fraction: 0.15  # Fraction of the sorted samples dropped at each end: int(f * n) values at the low and at the high end (Listing 5.1). In [0, 0.5).
+    min_count: 10  # A region needs at least this many samples left after trimming, else its tau is missing (NaN). Range: >= 1.
+    trim_fraction: 0.15  # Fraction of the sorted samples dropped at each end: int(f * n) values at the low and at the high end (Listing 5.1). Range: [0, 0.5).
 taunav_controller:
   laws:
     c_max_s: 20.0  # Upper clamp of a TAU_AT_SWITCH set-point, seconds, >= c_min_s. Range: (0, 1000].
@@ -91,7 +91,7 @@ taunav_controller:
     turn_rate_radps: 0.5  # Yaw rate of the turn in place, rad/s. Range: (0, 10].
     wait_s: 0.5  # Standing still after a stop before recovering, seconds. Range: [0, 600].
   robot:
-    speed_mps: 0.5  # Cruising forward speed the controller commands (thesis ch. 3: 0.5 m/s), in [0, max_speed_mps].
+    speed_mps: 0.5  # Cruising forward speed the controller commands (thesis ch. 3: 0.5 m/s), in [0, max_speed_mps]. Range: >= 0.
   ros:
     cmd_vel_stamped: false  # Publish geometry_msgs/TwistStamped instead of Twist (stamped with the node's clock, frame base_link), as Clearpath's ROS 2 Jazzy robots take on cmd_vel. Read at start.
     tick_hz: 10.0  # Rate of the safety timer of the controller and combined nodes (it stops the robot when perception stops arriving), Hz, in [1, 1000].
@@ -103,7 +103,7 @@ taunav_controller:
     obstacle_balance_s: 0.5  # |imbalance| below which the sides count as balanced, seconds (reference: 0.5 s). Range: [0, 1000].
     obstacle_centre_tau_s: 3.5  # Centre tau at or below which balanced sides mean an obstacle ahead, seconds. The reference used 2 s at 1 m/s; at 0.5 m/s that is 1 m, too late to swerve round a 0.5 m object with 1 rad/s, hence 3.5 s (1.75 m) here. It may exceed turn_centre_tau_s: an obstacle needs balanced sides, a turn not. Range: (0, 1000].
     obstacle_confirm_count: 1  # The same for switching to obstacle. Lower than confirm_count by default: a late obstacle is worse than a needless swerve. Range: [1, 1000].
-    obstacle_inner_ratio: 0.85  # An obstacle must look nearer than the view beside it: centre tau at most this fraction of the smaller valid inner tau. A wall across the view (the end of a bend seen before its opening) has inner taus about equal to or below the centre's, an object with room beside it larger ones: at 0.85 the 0.6 m box of central-obstacle is found (ratio about 0.8 at 1.4 m) and the end wall is not. An object wide enough to fill the inner regions too (0.9 m in a 3 m corridor) is missed; accepting a balanced inner pair instead found it but also took the noisy centre of a 2 m corridor at 1 m/s for an obstacle, and the S-curve then hit the wall. Not applied without a valid inner region; >= 1000 switches the test off. Range: (0, 1e+06].
+    obstacle_inner_ratio: 0.85  # An obstacle must look nearer than the view beside it: centre tau at most this fraction of the smaller valid inner tau. A wall across the view (the end of a bend seen before its opening) has inner taus about equal to or below the centre's, an object with room beside it larger ones: at 0.85 the 0.6 m box of central-obstacle is found (ratio about 0.8 at 1.4 m) and the end wall is not. An object wide enough to fill the inner regions too (0.9 m in a 3 m corridor) is missed; accepting a balanced inner pair instead found it but also took the noisy centre of a 2 m corridor at 1 m/s for an obstacle, and the S-curve then hit the wall. Not applied without a valid inner region; >= 1000 switches the test off. Range: (0, 1000000].
     turn_centre_tau_s: 3.0  # Centre tau at or below which a turn can be declared, seconds (reference: 3 s, "of the order of some seconds", ch. 8.2). Range: (0, 1000].
     turn_imbalance_s: 1.0  # Smallest |imbalance| that makes a small centre tau a turn, seconds, >= obstacle_balance_s. Range: [0, 1000].
     urgent_centre_tau_s: 1.0  # A turn or obstacle with a centre tau at or below this is adopted at once, skipping the hysteresis, seconds. Range: [0, 1000].
@@ -115,11 +115,11 @@ taunav_controller:
     min_frames: 1  # Fewest pooled flow fields for a perceive step to trust its taus; fewer and every region counts as missing. Range: [1, 100000].
     settle_s: 0.05  # Seconds at the start of each sense phase whose flow is not pooled, < alpha_s: residual rotation after the act phase corrupts the first taus (5.2). A frame whose flow interval reaches back into the act phase is never pooled. Default 0.05 s: a robot limited to 25 rad/s^2 (robot.max_yaw_accel_radps2) still turns for 0.04 s after a 1 rad/s act phase, and a frame exposed while it turns is blurred too. Its flow (100 px/s of rotation at the centre of the default camera after a 0.7 rad/s act phase) read as centre taus of 0.07-0.7 s; under image noise, with the far view's own flow within the noise, those were all the centre had, and bridge turned off its path at phantom obstacles. 0 = pool from the first field inside the sense phase, as before. Range: [0, 60].
   tau:
-    early_trim_fraction: 0.3  # Trim fraction of the early samples, in [0, 0.5).
-    early_window_s: 0.0  # Samples whose frame stamp lies less than this after the first frame of the window are trimmed with early_trim_fraction instead (thesis 5.2: taus at the start of the sense phase still carry rotation). 0 disables it. >= 0.
+    early_trim_fraction: 0.3  # Trim fraction of the early samples. Range: [0, 0.5).
+    early_window_s: 0.0  # Samples whose frame stamp lies less than this after the first frame of the window are trimmed with early_trim_fraction instead (thesis 5.2: taus at the start of the sense phase still carry rotation). 0 disables it. >= 0. Range: >= 0.
     feature_position: current  # Where each feature's p is measured: CURRENT (thesis) or PREVIOUS frame (see FeaturePosition).
-    min_count: 10  # A region needs at least this many samples left after trimming, else its tau is missing (NaN). >= 1.
-    trim_fraction: 0.15  # Fraction of the sorted samples dropped at each end: int(f * n) values at the low and at the high end (Listing 5.1). In [0, 0.5).
+    min_count: 10  # A region needs at least this many samples left after trimming, else its tau is missing (NaN). Range: >= 1.
+    trim_fraction: 0.15  # Fraction of the sorted samples dropped at each end: int(f * n) values at the low and at the high end (Listing 5.1). Range: [0, 0.5).
 taunav_combined:
   laws:
     c_max_s: 20.0  # Upper clamp of a TAU_AT_SWITCH set-point, seconds, >= c_min_s. Range: (0, 1000].
@@ -137,7 +137,7 @@ taunav_combined:
   layout: reference  # Region layout preset.
   node:
     undistort: false  # Undistort feature positions with the camera's distortion coefficients (CameraInfo d or the calibration YAML) before tau (tau_computation, combined).
-    yaw_rate_max_age_s: 0.2  # With perception.derotation = imu, the oldest yaw-rate sample a frame may use, seconds after the sample's stamp, > 0: a frame whose interval holds no sample takes the latest one (an odometry slower than the camera) if it is at most this old; otherwise, or before any, the frame is used without derotation and the node warns (tau_computation, combined).
+    yaw_rate_max_age_s: 0.2  # With perception.derotation = imu, the oldest yaw-rate sample a frame may use, seconds after the sample's stamp: a frame whose interval holds no sample takes the latest one (an odometry slower than the camera) if it is at most this old; otherwise, or before any, the frame is used without derotation and the node warns (tau_computation, combined). Range: > 0.
   obstacle:
     default_side: left  # Side to offset to when the side taus do not tell which has more room.
     emergency_centre_tau_s: 0.6  # Obstacle with a centre tau at or below this: stop, and the recovery takes over (recovery.*; latched until reset when it is off); the robot never creeps towards a surface this close, seconds. Range: [0, 1000].
@@ -156,26 +156,26 @@ taunav_combined:
     derotation: none  # NONE (default) or IMU: remove the rotational flow predicted from the measured yaw rate and the camera intrinsics from each feature's flow before tau (Derotation; the Tau stage applies it, the tracker ignores it).
     detector: orb  # ORB (default, thesis), FAST or SHI_TOMASI.
     exposure_compensation: true  # TRACKED: before LK, scale each frame to the previous frame's mean gray level, so that an auto-exposure change between the two (a global gain) is not read as motion. LK assumes constant brightness; an 8 % gain step biases the flow of every edge.
-    fast_threshold: 20  # FAST (and ORB's internal FAST) intensity threshold, 1-254.
+    fast_threshold: 20  # FAST (and ORB's internal FAST) intensity threshold. Range: [1, 254].
     fb_check: local  # TRACKED: kind of forward-backward check (FbCheck).
-    fb_threshold_px: 0.5  # TRACKED: largest forward-backward error kept, > 0.
-    flow_significance: 3.0  # TRACKED: drop a feature whose displacement from the previous frame is less than this many standard deviations of LK's error at its window (from the noise sigma and the window's texture: NOISE_FLOW_STD x sigma / sqrt(min eigenvalue)). Such a displacement cannot tell a far point from a still one, and the noise only adds to its length, so its tau would read too small: the phantom centre taus of a far view. 0 = off. Default 3 (a still feature passes in 1.1 % of frames).
-    flow_span_s: 0.1  # TRACKED: report each feature's mean velocity over up to this many seconds of its track (since the view last changed how it moves), not its displacement from the previous frame alone. Image noise moves the position LK finds for a feature by a fraction of a pixel on each frame; over a span of k frames the true displacement grows k-fold and that error hardly at all, so a slowly moving feature (the far centre, an object a few metres ahead) stands out of the noise and its tau is no longer shortened by it. The span restarts for every track when the flow of the tracks as a whole changes by more than the noise (a turn starts or ends, the robot stops): the mean is only of one steady motion, such as a Sense-Perceive-Act sense phase. The mean velocity belongs to the middle of the span, so a tau read from it is about the span late. Not with derotation=imu: the rotational flow it removes is that at a feature's current position, not the mean along its span. 0 = one frame, as the thesis. Default 0.1 s (6 frames at 60 Hz).
-    # lk_epsilon_px:  # None = 0.03 in both modes (the reference's value).
-    # lk_max_iterations:  # None = 10 in both modes (the reference's value).
-    # lk_max_level:  # OpenCV maxLevel; None = 3 in both modes (the reference's value).
-    lk_min_eig_threshold: 0.0001  # OpenCV minEigThreshold: LK gives up on a feature whose window has too little texture (OpenCV's default 1e-4).
-    # lk_window_px:  # LK window side; None = the mode's default (thesis 15, tracked 9).
-    max_features: [250, 150, 250]  # Feature budget per vertical strip, left to right; its length is the number of equal-width strips. Default (250, 150, 250), thesis fig. 5.1.
-    min_distance_px: 5  # TRACKED: new features keep at least this Chebyshev distance from existing tracks; SHI_TOMASI also uses it as minDistance between corners.
+    fb_threshold_px: 0.5  # TRACKED: largest forward-backward error kept. Range: > 0.
+    flow_significance: 3.0  # TRACKED: drop a feature whose displacement from the previous frame is less than this many standard deviations of LK's error at its window (from the noise sigma and the window's texture: NOISE_FLOW_STD x sigma / sqrt(min eigenvalue)). Such a displacement cannot tell a far point from a still one, and the noise only adds to its length, so its tau would read too small: the phantom centre taus of a far view. 0 = off. Default 3 (a still feature passes in 1.1 % of frames). Range: [0, 1000].
+    flow_span_s: 0.1  # TRACKED: report each feature's mean velocity over up to this many seconds of its track (since the view last changed how it moves), not its displacement from the previous frame alone. Image noise moves the position LK finds for a feature by a fraction of a pixel on each frame; over a span of k frames the true displacement grows k-fold and that error hardly at all, so a slowly moving feature (the far centre, an object a few metres ahead) stands out of the noise and its tau is no longer shortened by it. The span restarts for every track when the flow of the tracks as a whole changes by more than the noise (a turn starts or ends, the robot stops): the mean is only of one steady motion, such as a Sense-Perceive-Act sense phase. The mean velocity belongs to the middle of the span, so a tau read from it is about the span late. Not with derotation=imu: the rotational flow it removes is that at a feature's current position, not the mean along its span. 0 = one frame, as the thesis. Default 0.1 s (6 frames at 60 Hz). Range: [0, 1000].
+    # lk_epsilon_px:  # None = 0.03 in both modes (the reference's value). Range: > 0.
+    # lk_max_iterations:  # None = 10 in both modes (the reference's value). Range: [1, 10000].
+    # lk_max_level:  # OpenCV maxLevel; None = 3 in both modes (the reference's value). Range: [0, 10].
+    lk_min_eig_threshold: 0.0001  # OpenCV minEigThreshold: LK gives up on a feature whose window has too little texture (OpenCV's default 1e-4). Range: > 0.
+    # lk_window_px:  # LK window side; None = the mode's default (thesis 15, tracked 9). Range: [3, 255].
+    max_features: [250, 150, 250]  # Feature budget per vertical strip, left to right; its length is the number of equal-width strips. Default (250, 150, 250), thesis fig. 5.1. Range: >= 1 each.
+    min_distance_px: 5  # TRACKED: new features keep at least this Chebyshev distance from existing tracks; SHI_TOMASI also uses it as minDistance between corners. Range: [0, 1000].
     mode: tracked  # THESIS (re-detect every frame) or TRACKED (keep tracks; default).
-    noise_eig_factor: 3.0  # TRACKED: LK drops a feature whose window's texture is not clearly above the noise's: minEigThreshold is raised to this factor times the smallest eigenvalue a window of pure noise gives (NOISE_MIN_EIG_PER_GRAY2 x sigma^2; its 99th percentile is 2x that). Such windows are corners the detector found in the noise of a uniform surface, and their random flow gives small, phantom taus. 0 = off. Default 3.
-    noise_fast_factor: 6.0  # TRACKED, ORB and FAST: the detector's intensity threshold is raised to at least this factor times the noise sigma, so that it does not spend its budget on noise corners LK would drop. 0 = off. Default 6.
-    # noise_std_gray:  # The camera's pixel noise, standard deviation in gray levels, >= 0; None (default) = measured on every frame (:func:`~taunav.perception.noise. estimate_noise_std`). It sets the two noise floors below.
-    orb_levels: 8  # ORB: pyramid levels of the detector (OpenCV nlevels), 1-16; default 8, OpenCV's and the reference's value. Fewer levels detect faster and find fewer coarse-scale features.
-    redetect_fraction: 0.5  # TRACKED: re-detect a strip when it holds fewer tracks than this fraction of its budget; in (0, 1].
-    redetect_interval_frames: 10  # TRACKED: a strip below redetect_fraction of its budget that still holds at least redetect_fraction of the tracks its last detection left it with (the texture there cannot fill the budget) is topped up only every this many frames; 1 = on every frame it is low. Sparse textures (the thesis's p = 0.05 walls) keep every strip below half its budget, and detecting there on every frame costs a full detector pass for a handful of new features.
-    shi_tomasi_quality: 0.01  # SHI_TOMASI qualityLevel, in (0, 1).
+    noise_eig_factor: 3.0  # TRACKED: LK drops a feature whose window's texture is not clearly above the noise's: minEigThreshold is raised to this factor times the smallest eigenvalue a window of pure noise gives (NOISE_MIN_EIG_PER_GRAY2 x sigma^2; its 99th percentile is 2x that). Such windows are corners the detector found in the noise of a uniform surface, and their random flow gives small, phantom taus. 0 = off. Default 3. Range: [0, 1000].
+    noise_fast_factor: 6.0  # TRACKED, ORB and FAST: the detector's intensity threshold is raised to at least this factor times the noise sigma, so that it does not spend its budget on noise corners LK would drop. 0 = off. Default 6. Range: [0, 1000].
+    # noise_std_gray:  # The camera's pixel noise, standard deviation in gray levels; None (default) = measured on every frame (:func:`~taunav.perception.noise. estimate_noise_std`). It sets the two noise floors below. Range: [0, 1000].
+    orb_levels: 8  # ORB: pyramid levels of the detector (OpenCV nlevels); default 8, OpenCV's and the reference's value. Fewer levels detect faster and find fewer coarse-scale features. Range: [1, 16].
+    redetect_fraction: 0.5  # TRACKED: re-detect a strip when it holds fewer tracks than this fraction of its budget; in (0, 1]. Range: (0, 1].
+    redetect_interval_frames: 10  # TRACKED: a strip below redetect_fraction of its budget that still holds at least redetect_fraction of the tracks its last detection left it with (the texture there cannot fill the budget) is topped up only every this many frames; 1 = on every frame it is low. Sparse textures (the thesis's p = 0.05 walls) keep every strip below half its budget, and detecting there on every frame costs a full detector pass for a handful of new features. Range: [1, 1000000].
+    shi_tomasi_quality: 0.01  # SHI_TOMASI qualityLevel. Range: (0, 1).
   recovery:
     back_off_m: 0.3  # Reverse distance per attempt, metres: there is no rear camera, so the robot reverses blind, never farther than this. Range: [0, 1].
     clear_centre_tau_s: 3.5  # A creep hands back to the normal cycle only when no confirmed centre tau (scaled to the cruising speed) is at or below this, seconds, >= stop_centre_tau_s: at 3.5 s (1.75 m at 0.5 m/s), as far as the obstacle scene looks, the normal cycle has room to act. Range: [0, 1000].
@@ -193,7 +193,7 @@ taunav_combined:
     turn_rate_radps: 0.5  # Yaw rate of the turn in place, rad/s. Range: (0, 10].
     wait_s: 0.5  # Standing still after a stop before recovering, seconds. Range: [0, 600].
   robot:
-    speed_mps: 0.5  # Cruising forward speed the controller commands (thesis ch. 3: 0.5 m/s), in [0, max_speed_mps].
+    speed_mps: 0.5  # Cruising forward speed the controller commands (thesis ch. 3: 0.5 m/s), in [0, max_speed_mps]. Range: >= 0.
   ros:
     cmd_vel_stamped: false  # Publish geometry_msgs/TwistStamped instead of Twist (stamped with the node's clock, frame base_link), as Clearpath's ROS 2 Jazzy robots take on cmd_vel. Read at start.
     image_transport: raw  # raw (sensor_msgs/Image) or compressed (CompressedImage on <image topic>/compressed). Read at start.
@@ -211,7 +211,7 @@ taunav_combined:
     obstacle_balance_s: 0.5  # |imbalance| below which the sides count as balanced, seconds (reference: 0.5 s). Range: [0, 1000].
     obstacle_centre_tau_s: 3.5  # Centre tau at or below which balanced sides mean an obstacle ahead, seconds. The reference used 2 s at 1 m/s; at 0.5 m/s that is 1 m, too late to swerve round a 0.5 m object with 1 rad/s, hence 3.5 s (1.75 m) here. It may exceed turn_centre_tau_s: an obstacle needs balanced sides, a turn not. Range: (0, 1000].
     obstacle_confirm_count: 1  # The same for switching to obstacle. Lower than confirm_count by default: a late obstacle is worse than a needless swerve. Range: [1, 1000].
-    obstacle_inner_ratio: 0.85  # An obstacle must look nearer than the view beside it: centre tau at most this fraction of the smaller valid inner tau. A wall across the view (the end of a bend seen before its opening) has inner taus about equal to or below the centre's, an object with room beside it larger ones: at 0.85 the 0.6 m box of central-obstacle is found (ratio about 0.8 at 1.4 m) and the end wall is not. An object wide enough to fill the inner regions too (0.9 m in a 3 m corridor) is missed; accepting a balanced inner pair instead found it but also took the noisy centre of a 2 m corridor at 1 m/s for an obstacle, and the S-curve then hit the wall. Not applied without a valid inner region; >= 1000 switches the test off. Range: (0, 1e+06].
+    obstacle_inner_ratio: 0.85  # An obstacle must look nearer than the view beside it: centre tau at most this fraction of the smaller valid inner tau. A wall across the view (the end of a bend seen before its opening) has inner taus about equal to or below the centre's, an object with room beside it larger ones: at 0.85 the 0.6 m box of central-obstacle is found (ratio about 0.8 at 1.4 m) and the end wall is not. An object wide enough to fill the inner regions too (0.9 m in a 3 m corridor) is missed; accepting a balanced inner pair instead found it but also took the noisy centre of a 2 m corridor at 1 m/s for an obstacle, and the S-curve then hit the wall. Not applied without a valid inner region; >= 1000 switches the test off. Range: (0, 1000000].
     turn_centre_tau_s: 3.0  # Centre tau at or below which a turn can be declared, seconds (reference: 3 s, "of the order of some seconds", ch. 8.2). Range: (0, 1000].
     turn_imbalance_s: 1.0  # Smallest |imbalance| that makes a small centre tau a turn, seconds, >= obstacle_balance_s. Range: [0, 1000].
     urgent_centre_tau_s: 1.0  # A turn or obstacle with a centre tau at or below this is adopted at once, skipping the hysteresis, seconds. Range: [0, 1000].
@@ -223,11 +223,11 @@ taunav_combined:
     min_frames: 1  # Fewest pooled flow fields for a perceive step to trust its taus; fewer and every region counts as missing. Range: [1, 100000].
     settle_s: 0.05  # Seconds at the start of each sense phase whose flow is not pooled, < alpha_s: residual rotation after the act phase corrupts the first taus (5.2). A frame whose flow interval reaches back into the act phase is never pooled. Default 0.05 s: a robot limited to 25 rad/s^2 (robot.max_yaw_accel_radps2) still turns for 0.04 s after a 1 rad/s act phase, and a frame exposed while it turns is blurred too. Its flow (100 px/s of rotation at the centre of the default camera after a 0.7 rad/s act phase) read as centre taus of 0.07-0.7 s; under image noise, with the far view's own flow within the noise, those were all the centre had, and bridge turned off its path at phantom obstacles. 0 = pool from the first field inside the sense phase, as before. Range: [0, 60].
   tau:
-    early_trim_fraction: 0.3  # Trim fraction of the early samples, in [0, 0.5).
-    early_window_s: 0.0  # Samples whose frame stamp lies less than this after the first frame of the window are trimmed with early_trim_fraction instead (thesis 5.2: taus at the start of the sense phase still carry rotation). 0 disables it. >= 0.
+    early_trim_fraction: 0.3  # Trim fraction of the early samples. Range: [0, 0.5).
+    early_window_s: 0.0  # Samples whose frame stamp lies less than this after the first frame of the window are trimmed with early_trim_fraction instead (thesis 5.2: taus at the start of the sense phase still carry rotation). 0 disables it. >= 0. Range: >= 0.
     feature_position: current  # Where each feature's p is measured: CURRENT (thesis) or PREVIOUS frame (see FeaturePosition).
-    min_count: 10  # A region needs at least this many samples left after trimming, else its tau is missing (NaN). >= 1.
-    trim_fraction: 0.15  # Fraction of the sorted samples dropped at each end: int(f * n) values at the low and at the high end (Listing 5.1). In [0, 0.5).
+    min_count: 10  # A region needs at least this many samples left after trimming, else its tau is missing (NaN). Range: >= 1.
+    trim_fraction: 0.15  # Fraction of the sorted samples dropped at each end: int(f * n) values at the low and at the high end (Listing 5.1). Range: [0, 0.5).
 taunav_sim:
   world: corridor  # Bundled world id or path to a world .yaml file.
   seed: 0  # Episode seed (start-pose noise), >= 0; the next episode after a reset uses seed + 1.
@@ -240,47 +240,47 @@ taunav_sim:
   frame_id: front_camera  # Header frame of the images and camera info.
   cmd_vel_stamped: false  # Take geometry_msgs/TwistStamped on cmd_vel instead of Twist.
   camera:
-    # focal_x_px:  # Override of the horizontal focal length, pixels; None derives it.
-    # focal_y_px:  # Override of the vertical focal length; None means equal to fx (square).
-    height_px: 480  # Image height, pixels (camera.height_px).
-    hfov_deg: 122.0  # Horizontal field of view, degrees, in (0, 180) (camera.hfov_deg); not used when focal_x_px is given.
+    # focal_x_px:  # Override of the horizontal focal length, pixels; None derives it. Range: > 0.
+    # focal_y_px:  # Override of the vertical focal length; None means equal to fx (square). Range: > 0.
+    height_px: 480  # Image height, pixels (camera.height_px). Range: (1, 16385).
+    hfov_deg: 122.0  # Horizontal field of view, degrees (camera.hfov_deg); not used when focal_x_px is given. Range: (0, 180).
     k1: 0.0  # Radial lens distortion, second order (OpenCV model, dimensionless): a ray at normalised pinhole radius r is imaged at r (1 + k1 r^2 + k2 r^4); 0 = none, < 0 barrel (a wide-angle lens, e.g. -0.3), > 0 pincushion. The pinhole intrinsics are then those of the calibration (fx from hfov_deg or focal_x_px), the frames are distorted, and the run's pipeline undistorts feature positions with them. The model must not fold over inside the image (a ConfigError says when it does).
     k2: 0.0  # Radial lens distortion, fourth order (OpenCV k2); 0 = none.
-    mount_height_m: 0.3  # Height of the optical centre above the floor.
+    mount_height_m: 0.3  # Height of the optical centre above the floor. Range: > 0.
     # principal_x_px:  # Override of the principal point's column; None means the image centre, (width_px - 1) / 2.
     # principal_y_px:  # Override of the principal point's row; None means (height_px - 1) / 2.
-    rate_hz: 60.0  # Frame rate.
-    width_px: 752  # Image width, pixels (CLI key camera.width_px).
+    rate_hz: 60.0  # Frame rate. Range: > 0.
+    width_px: 752  # Image width, pixels (CLI key camera.width_px). Range: (1, 16385).
   robot:
-    effective_track_m: 0.563385  # SKID_STEER: 2c of eq. B.6, maps (v, omega) to the wheel speeds v_L = v - c omega, v_R = v + c omega.
-    length_m: 0.51  # Footprint length along body x (Jackal-class: 0.51 m).
-    max_accel_mps2: 20.0  # Limit on |d speed / dt|; inf disables it.
-    max_speed_mps: 2.0  # Limit on |forward speed|.
-    max_wheel_speed_mps: 2.0  # SKID_STEER: limit on |v_L| and |v_R|.
-    max_yaw_accel_radps2: 25.0  # Limit on |d yaw rate / dt|; inf disables it.
-    max_yaw_rate_radps: 4.0  # Limit on |yaw rate|.
+    effective_track_m: 0.563385  # SKID_STEER: 2c of eq. B.6, maps (v, omega) to the wheel speeds v_L = v - c omega, v_R = v + c omega. Range: > 0.
+    length_m: 0.51  # Footprint length along body x (Jackal-class: 0.51 m). Range: > 0.
+    max_accel_mps2: 20.0  # Limit on |d speed / dt|; inf disables it. Range: > 0.
+    max_speed_mps: 2.0  # Limit on |forward speed|. Range: > 0.
+    max_wheel_speed_mps: 2.0  # SKID_STEER: limit on |v_L| and |v_R|. Range: > 0.
+    max_yaw_accel_radps2: 25.0  # Limit on |d yaw rate / dt|; inf disables it. Range: > 0.
+    max_yaw_rate_radps: 4.0  # Limit on |yaw rate|. Range: > 0.
     model: skid-steer  # Kinematic model; a string "unicycle" or "skid-steer" is accepted and converted.
-    speed_mps: 0.5  # Cruising forward speed the controller commands (thesis ch. 3: 0.5 m/s), in [0, max_speed_mps].
-    width_m: 0.43  # Footprint width along body y (Jackal-class: 0.43 m).
+    speed_mps: 0.5  # Cruising forward speed the controller commands (thesis ch. 3: 0.5 m/s), in [0, max_speed_mps]. Range: >= 0.
+    width_m: 0.43  # Footprint width along body y (Jackal-class: 0.43 m). Range: > 0.
     x_icr_m: 0.0  # SKID_STEER: body-x coordinate of the instantaneous centre of rotation relative to the pose origin (the centre of mass in appendix B); the body skids laterally at v_y = -x_icr_m * omega (eq. B.7). With equal lateral friction per unit load the ICR sits under the centre of mass at low speed, hence the default 0; positive values put it ahead, so the rear swings out in a turn. Must lie within the footprint.
   sensor:
-    # blur_samples:  # Renders averaged over the exposure, integer 2-64. Profiles: 3.
-    # drop_probability:  # Probability that a frame is dropped (the last one is repeated and flagged), in [0, 1). Profiles: 0, 0.03, 0.05.
-    # exposure_s:  # Exposure time, s, over which motion blurs the frame, >= 0 and at most one frame period (1 / camera.rate_hz); 0 = no blur. Profiles: 0, 1/120, 1/60.
-    # gain_jitter:  # Standard deviation of the log of the per-frame exposure gain (auto exposure flicker), >= 0. Profiles: 0, 0.08, 0.12.
-    # gamma:  # Encoding gamma, in [1, 4], for worlds whose gray levels are linear light: out = 255 (v / 255)^(1 / gamma); 1 = off. The bundled worlds' gray levels are already what a camera delivers, so every profile keeps 1 (docs/sensor.md).
+    # blur_samples:  # Renders averaged over the exposure. Profiles: 3. Range: [2, 64].
+    # drop_probability:  # Probability that a frame is dropped (the last one is repeated and flagged). Profiles: 0, 0.03, 0.05. Range: [0, 1).
+    # exposure_s:  # Exposure time, s, over which motion blurs the frame, at most one frame period (1 / camera.rate_hz); 0 = no blur. Profiles: 0, 1/120, 1/60. Range: >= 0.
+    # gain_jitter:  # Standard deviation of the log of the per-frame exposure gain (auto exposure flicker). Profiles: 0, 0.08, 0.12. Range: >= 0.
+    # gamma:  # Encoding gamma, for worlds whose gray levels are linear light: out = 255 (v / 255)^(1 / gamma); 1 = off. The bundled worlds' gray levels are already what a camera delivers, so every profile keeps 1 (docs/sensor.md). Range: [1, 4].
     gyro_bias_radps: 0.003  # The gyro's constant offset, rad/s, finite, either sign. Default 0.003, the residual bias of a MEMS gyro zeroed at start-up; 0 = none.
-    gyro_noise_radps: 0.005  # The robot's gyro: standard deviation of the Gaussian noise of each reading (the mean yaw rate over a frame period), rad/s, >= 0. Default 0.005, a Jackal's MEMS gyro on a moving skid-steer base, in every profile (the profiles are the camera's); 0 = a perfect gyro. Read by perception.derotation = imu.
-    # noise_std_gray:  # Gaussian pixel noise, standard deviation in gray levels (0-255, before gamma), >= 0. Profiles: ideal 0, indoor 5, dim 9.
+    gyro_noise_radps: 0.005  # The robot's gyro: standard deviation of the Gaussian noise of each reading (the mean yaw rate over a frame period), rad/s. Default 0.005, a Jackal's MEMS gyro on a moving skid-steer base, in every profile (the profiles are the camera's); 0 = a perfect gyro. Read by perception.derotation = imu. Range: >= 0.
+    # noise_std_gray:  # Gaussian pixel noise, standard deviation in gray levels (0-255, before gamma). Profiles: ideal 0, indoor 5, dim 9. Range: >= 0.
     profile: ideal  # Named numbers: ideal (everything off, the renderer's frames bit for bit), indoor (an ordinary camera in a lit room) or dim (a dim room: longer exposure, more gain, more noise); docs/sensor.md lists them.
-    # shading:  # Strength of a light at the camera, in [0, 1]: surfaces seen at a grazing angle or far away are darker, radiance times (1 - shading) + shading * cos(incidence) / (1 + distance / shading_falloff_m); 0 = flat. Profiles: 0, 0.5, 0.7.
-    # shading_falloff_m:  # Distance at which that light halves, metres, >= 0; 0 = no falloff. Profiles: 0, 10, 6.
-    # vignetting:  # Fraction of light lost in the image's farthest corner, in [0, 1), with a cos^4-shaped fall from the principal point. Profiles: 0, 0.25, 0.4.
+    # shading:  # Strength of a light at the camera: surfaces seen at a grazing angle or far away are darker, radiance times (1 - shading) + shading * cos(incidence) / (1 + distance / shading_falloff_m); 0 = flat. Profiles: 0, 0.5, 0.7. Range: [0, 1].
+    # shading_falloff_m:  # Distance at which that light halves, metres; 0 = no falloff. Profiles: 0, 10, 6. Range: >= 0.
+    # vignetting:  # Fraction of light lost in the image's farthest corner, with a cos^4-shaped fall from the principal point. Profiles: 0, 0.25, 0.4. Range: [0, 1).
   sim:
     mip_filter: linear-u  # The renderer's texture filter (MipFilter): the default linear-u blends two mip levels along the surface; nearest fetches one (a little softer, never aliasing) and renders about a third faster, for long sweeps where that matters more than texture fidelity.
-    physics_hz: 100.0  # Maximum physics step rate.
+    physics_hz: 100.0  # Maximum physics step rate. Range: > 0.
     skip_unused_frames: true  # Render and track only the frames the controller can use (needs_frame): in Sense-Perceive-Act mode the act phase's frames but its last are physics only. The controller then sees exactly the flow it would otherwise pool, except that the tracker starts afresh at each sense phase instead of carrying its tracks through the act phase. With a video every frame is still rendered, but only these are tracked, so the run is the same with or without camera.mp4. Ignored in continuous mode.
-    time_limit_s: 0.0  # Episode time limit; 0 = the world's own.
+    time_limit_s: 0.0  # Episode time limit; 0 = the world's own. Range: >= 0.
 taunav_maps:
   layout: reference  # Region layout preset.
   maps:
@@ -292,8 +292,8 @@ taunav_maps:
     width_px: 960  # Width of the published images, pixels, in [320, 4096] (height: the figure's aspect ratio).
     window_s: 5.0  # The maps accumulate the flow fields of the last this many seconds (message stamps), in [0.01, 3600].
   tau:
-    early_trim_fraction: 0.3  # Trim fraction of the early samples, in [0, 0.5).
-    early_window_s: 0.0  # Samples whose frame stamp lies less than this after the first frame of the window are trimmed with early_trim_fraction instead (thesis 5.2: taus at the start of the sense phase still carry rotation). 0 disables it. >= 0.
+    early_trim_fraction: 0.3  # Trim fraction of the early samples. Range: [0, 0.5).
+    early_window_s: 0.0  # Samples whose frame stamp lies less than this after the first frame of the window are trimmed with early_trim_fraction instead (thesis 5.2: taus at the start of the sense phase still carry rotation). 0 disables it. >= 0. Range: >= 0.
     feature_position: current  # Where each feature's p is measured: CURRENT (thesis) or PREVIOUS frame (see FeaturePosition).
-    min_count: 10  # A region needs at least this many samples left after trimming, else its tau is missing (NaN). >= 1.
-    trim_fraction: 0.15  # Fraction of the sorted samples dropped at each end: int(f * n) values at the low and at the high end (Listing 5.1). In [0, 0.5).
+    min_count: 10  # A region needs at least this many samples left after trimming, else its tau is missing (NaN). Range: >= 1.
+    trim_fraction: 0.15  # Fraction of the sorted samples dropped at each end: int(f * n) values at the low and at the high end (Listing 5.1). Range: [0, 0.5).

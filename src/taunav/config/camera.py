@@ -7,13 +7,14 @@ principal point when no intrinsics are known (:mod:`taunav.pipeline.stages`).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from enum import Enum
-from typing import Any, Final
+from typing import Annotated, Any, Final
 
 import numpy as np
 import numpy.typing as npt
+from pydantic import BeforeValidator, Field, ValidationInfo
 
+from taunav.config.section import NumberWords, config_section
 from taunav.errors import ConfigError
 
 __all__ = ["CameraConfig", "CameraPreset", "radial_fold_radius"]
@@ -49,16 +50,29 @@ _PRESETS: Final[dict[CameraPreset, dict[str, Any]]] = {
 }
 
 
-def _config_number(name: str, value: object, *, low: float, high: float | None = None) -> float:
-    """Return value as a float in (low, high), else raise ConfigError naming camera.<name>."""
-    number = math.nan
-    if not isinstance(value, bool) and isinstance(value, int | float | np.integer | np.floating):
-        number = float(value)
-    if not math.isfinite(number) or number <= low or (high is not None and number >= high):
-        bounds = f"in ({low:g}, {high:g})" if high is not None else f"> {low:g}"
-        msg = f"camera.{name}: expected a number {bounds}, got {value!r}"
-        raise ConfigError(msg)
-    return number
+def _number(value: object) -> object:
+    """A NumPy scalar as a Python number (a camera's numbers may come from array arithmetic)."""
+    if isinstance(value, np.floating | np.integer):  # np.float64 is a float already
+        return float(value)
+    return value
+
+
+def _pixels(value: object, info: ValidationInfo) -> object:
+    """A whole number of pixels as an int (752.0 or a NumPy integer too); else as given."""
+    if isinstance(value, bool):
+        return value  # refused by the strict int check
+    if isinstance(value, float | np.floating | np.integer) and math.isfinite(value):
+        if value != int(value):
+            msg = f"camera.{info.field_name}: expected a whole number of pixels >= 2, got {value!r}"
+            raise ConfigError(msg)
+        return int(value)
+    return value
+
+
+#: A camera's number: a float (or a NumPy scalar).
+Number = Annotated[float, BeforeValidator(_number)]
+#: An image size: a whole number of pixels in 2..16384.
+Pixels = Annotated[int, BeforeValidator(_pixels), Field(gt=1, lt=16385)]
 
 
 def radial_fold_radius(k1: float, k2: float) -> float:
@@ -79,15 +93,9 @@ def radial_fold_radius(k1: float, k2: float) -> float:
     return math.sqrt(min(squares)) if squares else math.inf
 
 
-def _config_size(name: str, value: object) -> int:
-    number = _config_number(name, value, low=1.0, high=16385.0)
-    if number != int(number):
-        msg = f"camera.{name}: expected a whole number of pixels >= 2, got {value!r}"
-        raise ConfigError(msg)
-    return int(number)
-
-
-@dataclass(frozen=True, kw_only=True)
+@config_section(
+    prefix="camera", words=NumberWords("a number", "a number", "a number", "a number"), kw_only=True
+)
 class CameraConfig:
     """A level pinhole camera on the robot (default: the MYNT EYE S1030 preset).
 
@@ -97,57 +105,39 @@ class CameraConfig:
     unless overridden; read the resolved
     values from :attr:`fx_px`, :attr:`fy_px`, :attr:`cx_px`, :attr:`cy_px`. The overrides are
     kept as given, so ``dataclasses.replace(camera, hfov_deg=...)`` re-derives the focal length.
-
-    Attributes:
-        width_px: Image width, pixels (CLI key ``camera.width_px``).
-        height_px: Image height, pixels (``camera.height_px``).
-        hfov_deg: Horizontal field of view, degrees, in (0, 180) (``camera.hfov_deg``); not
-            used when ``focal_x_px`` is given.
-        rate_hz: Frame rate.
-        mount_height_m: Height of the optical centre above the floor.
-        focal_x_px: Override of the horizontal focal length, pixels; None derives it.
-        focal_y_px: Override of the vertical focal length; None means equal to fx (square).
-        principal_x_px: Override of the principal point's column; None means the image centre,
-            (width_px - 1) / 2.
-        principal_y_px: Override of the principal point's row; None means (height_px - 1) / 2.
-        k1: Radial lens distortion, second order (OpenCV model, dimensionless): a ray at
-            normalised pinhole radius r is imaged at r (1 + k1 r^2 + k2 r^4); 0 = none, < 0
-            barrel (a wide-angle lens, e.g. -0.3), > 0 pincushion. The pinhole intrinsics are
-            then those of the calibration (fx from ``hfov_deg`` or ``focal_x_px``), the frames
-            are distorted, and the run's pipeline undistorts feature positions with them. The
-            model must not fold over inside the image (a ConfigError says when it does).
-        k2: Radial lens distortion, fourth order (OpenCV ``k2``); 0 = none.
     """
 
-    width_px: int = 752
-    height_px: int = 480
-    hfov_deg: float = 122.0
-    rate_hz: float = 60.0
-    mount_height_m: float = 0.3
-    focal_x_px: float | None = None
-    focal_y_px: float | None = None
-    principal_x_px: float | None = None
-    principal_y_px: float | None = None
-    k1: float = 0.0
-    k2: float = 0.0
+    width_px: Pixels = 752
+    """Image width, pixels (CLI key ``camera.width_px``)."""
+    height_px: Pixels = 480
+    """Image height, pixels (``camera.height_px``)."""
+    hfov_deg: Annotated[Number, Field(gt=0.0, lt=180.0)] = 122.0
+    """Horizontal field of view, degrees (``camera.hfov_deg``); not used when
+    ``focal_x_px`` is given."""
+    rate_hz: Annotated[Number, Field(gt=0.0)] = 60.0
+    """Frame rate."""
+    mount_height_m: Annotated[Number, Field(gt=0.0)] = 0.3
+    """Height of the optical centre above the floor."""
+    focal_x_px: Annotated[Number, Field(gt=0.0)] | None = None
+    """Override of the horizontal focal length, pixels; None derives it."""
+    focal_y_px: Annotated[Number, Field(gt=0.0)] | None = None
+    """Override of the vertical focal length; None means equal to fx (square)."""
+    principal_x_px: Number | None = None
+    """Override of the principal point's column; None means the image centre, (width_px - 1) /
+    2."""
+    principal_y_px: Number | None = None
+    """Override of the principal point's row; None means (height_px - 1) / 2."""
+    k1: Number = 0.0
+    """Radial lens distortion, second order (OpenCV model, dimensionless): a ray at normalised
+    pinhole radius r is imaged at r (1 + k1 r^2 + k2 r^4); 0 = none, < 0 barrel (a wide-angle lens,
+    e.g. -0.3), > 0 pincushion. The pinhole intrinsics are then those of the calibration (fx from
+    ``hfov_deg`` or ``focal_x_px``), the frames are distorted, and the run's pipeline undistorts
+    feature positions with them. The model must not fold over inside the image (a ConfigError says
+    when it does)."""
+    k2: Number = 0.0
+    """Radial lens distortion, fourth order (OpenCV ``k2``); 0 = none."""
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "width_px", _config_size("width_px", self.width_px))
-        object.__setattr__(self, "height_px", _config_size("height_px", self.height_px))
-        hfov = _config_number("hfov_deg", self.hfov_deg, low=0.0, high=180.0)
-        object.__setattr__(self, "hfov_deg", hfov)
-        object.__setattr__(self, "rate_hz", _config_number("rate_hz", self.rate_hz, low=0.0))
-        mount = _config_number("mount_height_m", self.mount_height_m, low=0.0)
-        object.__setattr__(self, "mount_height_m", mount)
-        for name in ("focal_x_px", "focal_y_px"):
-            if getattr(self, name) is not None:
-                object.__setattr__(self, name, _config_number(name, getattr(self, name), low=0.0))
-        for name in ("principal_x_px", "principal_y_px"):
-            if getattr(self, name) is not None:
-                value = _config_number(name, getattr(self, name), low=-math.inf)
-                object.__setattr__(self, name, value)
-        for name in ("k1", "k2"):
-            object.__setattr__(self, name, _config_number(name, getattr(self, name), low=-math.inf))
         if self.has_distortion:
             self._check_distortion()
 
@@ -193,11 +183,6 @@ class CameraConfig:
                 msg = f"camera.preset: expected one of {', '.join(names)}, got {preset!r}"
                 raise ConfigError(msg)
             preset = CameraPreset(preset)
-        fields = set(cls.__dataclass_fields__)
-        unknown = sorted(set(overrides) - fields)
-        if unknown:
-            msg = f"camera.{unknown[0]}: unknown key; expected one of {', '.join(sorted(fields))}"
-            raise ConfigError(msg)
         return cls(**{**_PRESETS[preset], **overrides})
 
     @property

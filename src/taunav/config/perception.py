@@ -6,11 +6,13 @@ The keys ``perception.*`` (:class:`TrackerConfig`), ``tau.*`` (:class:`TauFilter
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from enum import Enum
-from typing import Final
+from typing import Annotated, Final
 
+from pydantic import BeforeValidator, Field
+
+from taunav.config.section import config_section
 from taunav.errors import ConfigError, did_you_mean
 
 __all__ = [
@@ -76,19 +78,16 @@ class Derotation(Enum):
 
 @dataclass(frozen=True)
 class LkParams:
-    """Resolved pyramidal Lucas-Kanade options.
-
-    Attributes:
-        window_px: Side of the square search window.
-        max_level: OpenCV ``maxLevel`` (0 = no pyramid; 3 = four images).
-        max_iterations: Iteration cap of the termination criteria.
-        epsilon_px: Convergence threshold of the termination criteria.
-    """
+    """Resolved pyramidal Lucas-Kanade options."""
 
     window_px: int
+    """Side of the square search window."""
     max_level: int
+    """OpenCV ``maxLevel`` (0 = no pyramid; 3 = four images)."""
     max_iterations: int
+    """Iteration cap of the termination criteria."""
     epsilon_px: float
+    """Convergence threshold of the termination criteria."""
 
 
 _THESIS_LK: Final = LkParams(window_px=15, max_level=3, max_iterations=10, epsilon_px=0.03)
@@ -98,175 +97,115 @@ _THESIS_LK: Final = LkParams(window_px=15, max_level=3, max_iterations=10, epsil
 _TRACKED_LK: Final = LkParams(window_px=9, max_level=3, max_iterations=10, epsilon_px=0.03)
 
 
-@dataclass(frozen=True)
-class TrackerConfig:
-    """Options of :class:`FeatureTracker`.
+def _check_derotation(derotation: object) -> object:
+    """``perception.derotation`` is named by its key, with a "did you mean", in every message."""
+    if not isinstance(derotation, Derotation):
+        names = [d.value for d in Derotation]
+        msg = (
+            f"perception.derotation: expected one of {', '.join(names)}, got {derotation!r}"
+            f"{did_you_mean(str(derotation), names)}"
+        )
+        raise ConfigError(msg)
+    return derotation
 
-    Attributes:
-        mode: THESIS (re-detect every frame) or TRACKED (keep tracks; default).
-        detector: ORB (default, thesis), FAST or SHI_TOMASI.
-        max_features: Feature budget per vertical strip, left to right; its length is the number
-            of equal-width strips. Default (250, 150, 250), thesis fig. 5.1.
-        lk_window_px: LK window side; None = the mode's default (thesis 15, tracked 9).
-        lk_max_level: OpenCV ``maxLevel``; None = 3 in both modes (the reference's value).
-        lk_max_iterations: None = 10 in both modes (the reference's value).
-        lk_epsilon_px: None = 0.03 in both modes (the reference's value).
-        lk_min_eig_threshold: OpenCV ``minEigThreshold``: LK gives up on a feature whose window
-            has too little texture (OpenCV's default 1e-4).
-        fb_check: TRACKED: kind of forward-backward check (:class:`FbCheck`).
-        fb_threshold_px: TRACKED: largest forward-backward error kept, > 0.
-        redetect_fraction: TRACKED: re-detect a strip when it holds fewer tracks than this
-            fraction of its budget; in (0, 1].
-        redetect_interval_frames: TRACKED: a strip below ``redetect_fraction`` of its budget
-            that still holds at least ``redetect_fraction`` of the tracks its last detection
-            left it with (the texture there cannot fill the budget) is topped up only every
-            this many frames; 1 = on every frame it is low. Sparse textures (the thesis's
-            p = 0.05 walls) keep every strip below half its budget, and detecting there on
-            every frame costs a full detector pass for a handful of new features.
-        orb_levels: ORB: pyramid levels of the detector (OpenCV ``nlevels``), 1-16; default
-            8, OpenCV's and the reference's value. Fewer levels detect faster and find fewer
-            coarse-scale features.
-        min_distance_px: TRACKED: new features keep at least this Chebyshev distance from
-            existing tracks; SHI_TOMASI also uses it as ``minDistance`` between corners.
-        fast_threshold: FAST (and ORB's internal FAST) intensity threshold, 1-254.
-        shi_tomasi_quality: SHI_TOMASI ``qualityLevel``, in (0, 1).
-        noise_std_gray: The camera's pixel noise, standard deviation in gray levels, >= 0;
-            None (default) = measured on every frame (:func:`~taunav.perception.noise.
-            estimate_noise_std`). It sets the two noise floors below.
-        noise_eig_factor: TRACKED: LK drops a feature whose window's texture is not clearly
-            above the noise's: ``minEigThreshold`` is raised to this factor times the smallest
-            eigenvalue a window of pure noise gives (``NOISE_MIN_EIG_PER_GRAY2`` x sigma^2; its
-            99th percentile is 2x that). Such windows are corners the detector found in the
-            noise of a uniform surface, and their random flow gives small, phantom taus. 0 =
-            off. Default 3.
-        noise_fast_factor: TRACKED, ORB and FAST: the detector's intensity threshold is raised
-            to at least this factor times the noise sigma, so that it does not spend its
-            budget on noise corners LK would drop. 0 = off. Default 6.
-        flow_significance: TRACKED: drop a feature whose displacement from the previous frame
-            is less than this many standard deviations of LK's error at its window (from the
-            noise sigma and the window's texture: ``NOISE_FLOW_STD`` x sigma / sqrt(min
-            eigenvalue)). Such a displacement cannot tell a far point from a still one, and the
-            noise only adds to its length, so its tau would read too small: the phantom centre
-            taus of a far view. 0 = off. Default 3 (a still feature passes in 1.1 % of frames).
-        flow_span_s: TRACKED: report each feature's mean velocity over up to this many seconds
-            of its track (since the view last changed how it moves), not its displacement
-            from the previous frame alone. Image noise moves the position LK finds for a
-            feature by a fraction of a pixel on each frame; over a span of k frames the true
-            displacement grows k-fold and that error hardly at all, so a slowly moving
-            feature (the far centre, an object a few metres ahead) stands out of the noise
-            and its tau is no longer shortened by it. The span restarts for every track when
-            the flow of the tracks as a whole changes by more than the noise (a turn starts
-            or ends, the robot stops): the mean is only of one steady motion, such as a
-            Sense-Perceive-Act sense phase. The mean velocity belongs to the middle of the
-            span, so a tau read from it is about the span late. Not with
-            ``derotation=imu``: the rotational flow it removes is that at a feature's current
-            position, not the mean along its span. 0 = one frame, as the thesis. Default
-            0.1 s (6 frames at 60 Hz).
-        exposure_compensation: TRACKED: before LK, scale each frame to the previous frame's
-            mean gray level, so that an auto-exposure change between the two (a global gain)
-            is not read as motion. LK assumes constant brightness; an 8 % gain step biases
-            the flow of every edge.
-        derotation: NONE (default) or IMU: remove the rotational flow predicted from the
-            measured yaw rate and the camera intrinsics from each feature's flow before tau
-            (:class:`Derotation`; the Tau stage applies it, the tracker ignores it).
-    """
+
+#: A number > 0.
+Positive = Annotated[float, Field(gt=0.0)]
+#: A factor or noise level in [0, 1000].
+Factor = Annotated[float, Field(ge=0.0, le=1000.0)]
+#: A count >= 1 (a strip's feature budget).
+Count = Annotated[int, Field(ge=1)]
+#: A trim fraction in [0, 0.5).
+Fraction = Annotated[float, Field(ge=0.0, lt=0.5)]
+
+
+@config_section()
+class TrackerConfig:
+    """Options of :class:`FeatureTracker`."""
 
     mode: TrackerMode = TrackerMode.TRACKED
+    """THESIS (re-detect every frame) or TRACKED (keep tracks; default)."""
     detector: Detector = Detector.ORB
-    max_features: tuple[int, ...] = (250, 150, 250)
-    lk_window_px: int | None = None
-    lk_max_level: int | None = None
-    lk_max_iterations: int | None = None
-    lk_epsilon_px: float | None = None
-    lk_min_eig_threshold: float = 1e-4
+    """ORB (default, thesis), FAST or SHI_TOMASI."""
+    max_features: Annotated[tuple[Count, ...], Field(strict=False, min_length=1)] = (250, 150, 250)
+    """Feature budget per vertical strip, left to right; its length is the number of equal-width
+    strips. Default (250, 150, 250), thesis fig. 5.1."""
+    lk_window_px: Annotated[int, Field(ge=3, le=255)] | None = None
+    """LK window side; None = the mode's default (thesis 15, tracked 9)."""
+    lk_max_level: Annotated[int, Field(ge=0, le=10)] | None = None
+    """OpenCV ``maxLevel``; None = 3 in both modes (the reference's value)."""
+    lk_max_iterations: Annotated[int, Field(ge=1, le=10_000)] | None = None
+    """None = 10 in both modes (the reference's value)."""
+    lk_epsilon_px: Positive | None = None
+    """None = 0.03 in both modes (the reference's value)."""
+    lk_min_eig_threshold: Positive = 1e-4
+    """OpenCV ``minEigThreshold``: LK gives up on a feature whose window has too little texture
+    (OpenCV's default 1e-4)."""
     fb_check: FbCheck = FbCheck.LOCAL
-    fb_threshold_px: float = 0.5
-    redetect_fraction: float = 0.5
-    redetect_interval_frames: int = 10
-    orb_levels: int = 8
-    min_distance_px: int = 5
-    fast_threshold: int = 20
-    shi_tomasi_quality: float = 0.01
-    noise_std_gray: float | None = None
-    noise_eig_factor: float = 3.0
-    noise_fast_factor: float = 6.0
-    flow_significance: float = 3.0
-    flow_span_s: float = 0.1
+    """TRACKED: kind of forward-backward check (:class:`FbCheck`)."""
+    fb_threshold_px: Positive = 0.5
+    """TRACKED: largest forward-backward error kept."""
+    redetect_fraction: Annotated[float, Field(gt=0.0, le=1.0)] = 0.5
+    """TRACKED: re-detect a strip when it holds fewer tracks than this fraction of its budget; in
+    (0, 1]."""
+    redetect_interval_frames: Annotated[int, Field(ge=1, le=1_000_000)] = 10
+    """TRACKED: a strip below ``redetect_fraction`` of its budget that still holds at least
+    ``redetect_fraction`` of the tracks its last detection left it with (the texture there cannot
+    fill the budget) is topped up only every this many frames; 1 = on every frame it is low. Sparse
+    textures (the thesis's p = 0.05 walls) keep every strip below half its budget, and detecting
+    there on every frame costs a full detector pass for a handful of new features."""
+    orb_levels: Annotated[int, Field(ge=1, le=16)] = 8
+    """ORB: pyramid levels of the detector (OpenCV ``nlevels``); default 8, OpenCV's and the
+    reference's value. Fewer levels detect faster and find fewer coarse-scale features."""
+    min_distance_px: Annotated[int, Field(ge=0, le=1000)] = 5
+    """TRACKED: new features keep at least this Chebyshev distance from existing tracks; SHI_TOMASI
+    also uses it as ``minDistance`` between corners."""
+    fast_threshold: Annotated[int, Field(ge=1, le=254)] = 20
+    """FAST (and ORB's internal FAST) intensity threshold."""
+    shi_tomasi_quality: Annotated[float, Field(gt=0.0, lt=1.0)] = 0.01
+    """SHI_TOMASI ``qualityLevel``."""
+    noise_std_gray: Factor | None = None
+    """The camera's pixel noise, standard deviation in gray levels; None (default) = measured
+    on every frame (:func:`~taunav.perception.noise. estimate_noise_std`). It sets the two noise
+    floors below."""
+    noise_eig_factor: Factor = 3.0
+    """TRACKED: LK drops a feature whose window's texture is not clearly above the noise's:
+    ``minEigThreshold`` is raised to this factor times the smallest eigenvalue a window of pure
+    noise gives (``NOISE_MIN_EIG_PER_GRAY2`` x sigma^2; its 99th percentile is 2x that). Such
+    windows are corners the detector found in the noise of a uniform surface, and their random flow
+    gives small, phantom taus. 0 = off. Default 3."""
+    noise_fast_factor: Factor = 6.0
+    """TRACKED, ORB and FAST: the detector's intensity threshold is raised to at least this factor
+    times the noise sigma, so that it does not spend its budget on noise corners LK would drop. 0 =
+    off. Default 6."""
+    flow_significance: Factor = 3.0
+    """TRACKED: drop a feature whose displacement from the previous frame is less than this many
+    standard deviations of LK's error at its window (from the noise sigma and the window's texture:
+    ``NOISE_FLOW_STD`` x sigma / sqrt(min eigenvalue)). Such a displacement cannot tell a far point
+    from a still one, and the noise only adds to its length, so its tau would read too small: the
+    phantom centre taus of a far view. 0 = off. Default 3 (a still feature passes in 1.1 % of
+    frames)."""
+    flow_span_s: Factor = 0.1
+    """TRACKED: report each feature's mean velocity over up to this many seconds of its track
+    (since the view last changed how it moves), not its displacement from the previous frame alone.
+    Image noise moves the position LK finds for a feature by a fraction of a pixel on each frame;
+    over a span of k frames the true displacement grows k-fold and that error hardly at all, so a
+    slowly moving feature (the far centre, an object a few metres ahead) stands out of the noise
+    and its tau is no longer shortened by it. The span restarts for every track when the flow of
+    the tracks as a whole changes by more than the noise (a turn starts or ends, the robot stops):
+    the mean is only of one steady motion, such as a Sense-Perceive-Act sense phase. The mean
+    velocity belongs to the middle of the span, so a tau read from it is about the span late. Not
+    with ``derotation=imu``: the rotational flow it removes is that at a feature's current
+    position, not the mean along its span. 0 = one frame, as the thesis. Default 0.1 s (6 frames at
+    60 Hz)."""
     exposure_compensation: bool = True
-    derotation: Derotation = Derotation.NONE
-
-    def __post_init__(self) -> None:
-        mode: object = self.mode  # typed object: callers may pass anything at run time
-        if not isinstance(mode, TrackerMode):
-            msg = f"TrackerConfig.mode: expected a TrackerMode, got {mode!r}"
-            raise ConfigError(msg)
-        _check_derotation(self.derotation)
-        detector: object = self.detector
-        if not isinstance(detector, Detector):
-            msg = f"TrackerConfig.detector: expected a Detector, got {detector!r}"
-            raise ConfigError(msg)
-        fb_check: object = self.fb_check
-        if not isinstance(fb_check, FbCheck):
-            msg = f"TrackerConfig.fb_check: expected an FbCheck, got {fb_check!r}"
-            raise ConfigError(msg)
-        budget = tuple(self.max_features)
-        if not budget or not all(_is_int(n) and n >= 1 for n in budget):
-            msg = (
-                "TrackerConfig.max_features: expected one positive integer per strip, "
-                f"got {self.max_features!r}"
-            )
-            raise ConfigError(msg)
-        object.__setattr__(self, "max_features", budget)
-        _check_optional_int("lk_window_px", self.lk_window_px, low=3, high=255)
-        _check_optional_int("lk_max_level", self.lk_max_level, low=0, high=10)
-        _check_optional_int("lk_max_iterations", self.lk_max_iterations, low=1, high=10_000)
-        _check_positive("lk_epsilon_px", self.lk_epsilon_px, optional=True)
-        _check_positive("lk_min_eig_threshold", self.lk_min_eig_threshold, optional=False)
-        _check_positive("fb_threshold_px", self.fb_threshold_px, optional=False)
-        if not (_is_number(self.redetect_fraction) and 0.0 < self.redetect_fraction <= 1.0):
-            msg = (
-                "TrackerConfig.redetect_fraction: expected a fraction in (0, 1], "
-                f"got {self.redetect_fraction!r}"
-            )
-            raise ConfigError(msg)
-        # Typed object: None is not optional here, and callers may pass anything at run time.
-        interval: object = self.redetect_interval_frames
-        levels: object = self.orb_levels
-        for name, value, high in (
-            ("redetect_interval_frames", interval, 1_000_000),
-            ("orb_levels", levels, 16),
-        ):
-            if value is None:
-                msg = f"TrackerConfig.{name}: expected an integer in [1, {high}], got None"
-                raise ConfigError(msg)
-            _check_optional_int(name, value, low=1, high=high)
-        _check_optional_int("min_distance_px", self.min_distance_px, low=0, high=1000)
-        _check_optional_int("fast_threshold", self.fast_threshold, low=1, high=254)
-        if not (_is_number(self.shi_tomasi_quality) and 0.0 < self.shi_tomasi_quality < 1.0):
-            msg = (
-                "TrackerConfig.shi_tomasi_quality: expected a number in (0, 1), "
-                f"got {self.shi_tomasi_quality!r}"
-            )
-            raise ConfigError(msg)
-        for name in (
-            "noise_std_gray",
-            "noise_eig_factor",
-            "noise_fast_factor",
-            "flow_significance",
-            "flow_span_s",
-        ):
-            value = getattr(self, name)
-            if value is None and name == "noise_std_gray":
-                continue
-            if not (_is_number(value) and 0.0 <= value <= 1000.0):
-                msg = f"TrackerConfig.{name}: expected a number in [0, 1000], got {value!r}"
-                raise ConfigError(msg)
-        compensation: object = self.exposure_compensation  # object: checked at run time
-        if not isinstance(compensation, bool):
-            msg = (
-                f"TrackerConfig.exposure_compensation: expected true or false, got {compensation!r}"
-            )
-            raise ConfigError(msg)
+    """TRACKED: before LK, scale each frame to the previous frame's mean gray level, so that an
+    auto-exposure change between the two (a global gain) is not read as motion. LK assumes constant
+    brightness; an 8 % gain step biases the flow of every edge."""
+    derotation: Annotated[Derotation, BeforeValidator(_check_derotation)] = Derotation.NONE
+    """NONE (default) or IMU: remove the rotational flow predicted from the measured yaw rate and
+    the camera intrinsics from each feature's flow before tau (:class:`Derotation`; the Tau stage
+    applies it, the tracker ignores it)."""
 
     @classmethod
     def thesis(cls) -> TrackerConfig:
@@ -285,46 +224,6 @@ class TrackerConfig:
             ),
             epsilon_px=base.epsilon_px if self.lk_epsilon_px is None else self.lk_epsilon_px,
         )
-
-
-def _is_int(value: object) -> bool:
-    return isinstance(value, int) and not isinstance(value, bool)
-
-
-def _is_number(value: object) -> bool:
-    return (
-        isinstance(value, (int, float))
-        and not isinstance(value, bool)
-        and math.isfinite(float(value))
-    )
-
-
-def _check_optional_int(name: str, value: object, *, low: int, high: int) -> None:
-    if value is None:
-        return
-    if isinstance(value, bool) or not (isinstance(value, int) and low <= value <= high):
-        msg = f"TrackerConfig.{name}: expected an integer in [{low}, {high}], got {value!r}"
-        raise ConfigError(msg)
-
-
-def _check_positive(name: str, value: object, *, optional: bool) -> None:
-    if value is None and optional:
-        return
-    if isinstance(value, bool) or not (
-        isinstance(value, (int, float)) and math.isfinite(value) and value > 0.0
-    ):
-        msg = f"TrackerConfig.{name}: expected a finite number > 0, got {value!r}"
-        raise ConfigError(msg)
-
-
-def _check_derotation(derotation: object) -> None:
-    if not isinstance(derotation, Derotation):
-        names = [d.value for d in Derotation]
-        msg = (
-            f"perception.derotation: expected one of {', '.join(names)}, got {derotation!r}"
-            f"{did_you_mean(str(derotation), names)}"
-        )
-        raise ConfigError(msg)
 
 
 class FeaturePosition(Enum):
@@ -362,54 +261,22 @@ class LayoutPreset(Enum):
     STRIPS = "strips"
 
 
-@dataclass(frozen=True)
+@config_section()
 class TauFilterConfig:
-    """How features become one tau per region (thesis 5.2, Listing 5.1).
+    """How features become one tau per region (thesis 5.2, Listing 5.1)."""
 
-    Attributes:
-        trim_fraction: Fraction of the sorted samples dropped at each end: ``int(f * n)`` values
-            at the low and at the high end (Listing 5.1). In [0, 0.5).
-        min_count: A region needs at least this many samples left after trimming, else its tau
-            is missing (NaN). >= 1.
-        early_window_s: Samples whose frame stamp lies less than this after the first frame of
-            the window are trimmed with ``early_trim_fraction`` instead (thesis 5.2: taus at the
-            start of the sense phase still carry rotation). 0 disables it. >= 0.
-        early_trim_fraction: Trim fraction of the early samples, in [0, 0.5).
-        feature_position: Where each feature's p is measured: CURRENT (thesis) or PREVIOUS
-            frame (see :class:`~taunav.perception.tau.FeaturePosition`).
-    """
-
-    trim_fraction: float = 0.15
-    min_count: int = 10
-    early_window_s: float = 0.0
-    early_trim_fraction: float = 0.3
+    trim_fraction: Fraction = 0.15
+    """Fraction of the sorted samples dropped at each end: ``int(f * n)`` values at the low and at
+    the high end (Listing 5.1)."""
+    min_count: Annotated[int, Field(ge=1)] = 10
+    """A region needs at least this many samples left after trimming, else its tau is missing
+    (NaN)."""
+    early_window_s: Annotated[float, Field(ge=0.0)] = 0.0
+    """Samples whose frame stamp lies less than this after the first frame of the window are
+    trimmed with ``early_trim_fraction`` instead (thesis 5.2: taus at the start of the sense phase
+    still carry rotation). 0 disables it. >= 0."""
+    early_trim_fraction: Fraction = 0.3
+    """Trim fraction of the early samples."""
     feature_position: FeaturePosition = FeaturePosition.CURRENT
-
-    def __post_init__(self) -> None:
-        position: object = self.feature_position  # object: checked at run time
-        if not isinstance(position, FeaturePosition):
-            msg = (
-                "TauFilterConfig.feature_position: expected 'current' or 'previous', "
-                f"got {position!r}"
-            )
-            raise ConfigError(msg)
-        for key in ("trim_fraction", "early_trim_fraction"):
-            value = getattr(self, key)
-            if not (isinstance(value, (int, float)) and 0.0 <= value < 0.5):
-                msg = f"TauFilterConfig.{key}: expected a fraction in [0, 0.5), got {value!r}"
-                raise ConfigError(msg)
-        if isinstance(self.min_count, bool) or not (
-            isinstance(self.min_count, int) and self.min_count >= 1
-        ):
-            msg = f"TauFilterConfig.min_count: expected an integer >= 1, got {self.min_count!r}"
-            raise ConfigError(msg)
-        if not (
-            isinstance(self.early_window_s, (int, float))
-            and math.isfinite(self.early_window_s)
-            and self.early_window_s >= 0.0
-        ):
-            msg = (
-                "TauFilterConfig.early_window_s: expected a finite number of seconds >= 0, "
-                f"got {self.early_window_s!r}"
-            )
-            raise ConfigError(msg)
+    """Where each feature's p is measured: CURRENT (thesis) or PREVIOUS frame (see
+    :class:`~taunav.perception.tau.FeaturePosition`)."""

@@ -8,9 +8,11 @@ pipeline uses (:meth:`RunConfig.pipeline`), the same on a robot and in the simul
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import field
 from enum import Enum
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Annotated, Any
+
+from pydantic import BeforeValidator, Field
 
 from taunav.config.camera import CameraConfig
 from taunav.config.control import (
@@ -25,6 +27,7 @@ from taunav.config.control import (
 from taunav.config.overrides import apply_overrides
 from taunav.config.perception import LayoutPreset, TauFilterConfig, TrackerConfig
 from taunav.config.robot import RobotConfig
+from taunav.config.section import config_section
 from taunav.config.sensor import SensorConfig
 from taunav.errors import ConfigError
 
@@ -61,46 +64,6 @@ class MipFilter(Enum):
     LINEAR = "linear"
 
 
-@dataclass(frozen=True)
-class PipelineConfig:
-    """The sections of the configuration the pipeline uses (``RunConfig.pipeline()``).
-
-    Attributes:
-        perception: Feature tracker (``perception.*``).
-        tau: Region filtering (``tau.*``).
-        layout: Region layout preset (``layout``).
-        controller: Sense-Perceive-Act controller (``spa``, ``laws``, ``scene``, ``safety``,
-            ``obstacle``).
-        speed_mps: Cruising speed the controller commands (``robot.speed_mps``), m/s.
-        principal_point_px: (cx, cy) tau is measured from, pixels, when no intrinsics are known
-            (``camera.principal_x_px``, ``principal_y_px``); a None component (or None) = the
-            image centre along that axis.
-        undistort: Undistort feature positions with the intrinsics' distortion before tau.
-    """
-
-    perception: TrackerConfig = field(default_factory=TrackerConfig)
-    tau: TauFilterConfig = field(default_factory=TauFilterConfig)
-    layout: LayoutPreset = LayoutPreset.REFERENCE
-    controller: ControllerConfig = field(default_factory=ControllerConfig)
-    speed_mps: float = DEFAULT_SPEED_MPS
-    principal_point_px: tuple[float | None, float | None] | None = None
-    undistort: bool = False
-
-    def __post_init__(self) -> None:
-        for name, kind in (
-            ("perception", TrackerConfig),
-            ("tau", TauFilterConfig),
-            ("layout", LayoutPreset),
-            ("controller", ControllerConfig),
-        ):
-            value: object = getattr(self, name)
-            if not isinstance(value, kind):
-                msg = f"PipelineConfig.{name}: expected a {kind.__name__}, got {value!r}"
-                raise ConfigError(msg)
-        point = check_optional_point("PipelineConfig", self.principal_point_px)
-        object.__setattr__(self, "principal_point_px", point)
-
-
 def check_optional_point(owner: str, point: object) -> tuple[float | None, float | None] | None:
     """A principal point override: None, or (cx, cy) with each a finite pixel value or None.
 
@@ -125,87 +88,92 @@ def check_optional_point(owner: str, point: object) -> tuple[float | None, float
     return checked[0], checked[1]
 
 
-@dataclass(frozen=True)
+def _principal_point(point: object) -> object:
+    return check_optional_point("PipelineConfig", point)
+
+
+@config_section()
+class PipelineConfig:
+    """The sections of the configuration the pipeline uses (``RunConfig.pipeline()``)."""
+
+    perception: TrackerConfig = field(default_factory=TrackerConfig)
+    """Feature tracker (``perception.*``)."""
+    tau: TauFilterConfig = field(default_factory=TauFilterConfig)
+    """Region filtering (``tau.*``)."""
+    layout: LayoutPreset = LayoutPreset.REFERENCE
+    """Region layout preset (``layout``)."""
+    controller: ControllerConfig = field(default_factory=ControllerConfig)
+    """Sense-Perceive-Act controller (``spa``, ``laws``, ``scene``, ``safety``, ``obstacle``)."""
+    speed_mps: float = DEFAULT_SPEED_MPS
+    """Cruising speed the controller commands (``robot.speed_mps``), m/s."""
+    principal_point_px: Annotated[
+        tuple[float | None, float | None] | None, BeforeValidator(_principal_point)
+    ] = None
+    """(cx, cy) tau is measured from, pixels, when no intrinsics are known
+    (``camera.principal_x_px``, ``principal_y_px``); a None component (or None) = the image centre
+    along that axis."""
+    undistort: bool = False
+    """Undistort feature positions with the intrinsics' distortion before tau."""
+
+
+@config_section(prefix="sim")
 class SimConfig:
-    """Simulator options of a run.
+    """Simulator options of a run."""
 
-    Attributes:
-        physics_hz: Maximum physics step rate.
-        time_limit_s: Episode time limit; 0 = the world's own.
-        skip_unused_frames: Render and track only the frames the controller can use
-            (:meth:`~taunav.control.SpaController.needs_frame`): in Sense-Perceive-Act mode the
-            act phase's frames but its last are physics only. The controller then sees exactly
-            the flow it would otherwise pool, except that the tracker starts afresh at each
-            sense phase instead of carrying its tracks through the act phase. With a video
-            every frame is still rendered, but only these are tracked, so the run is the same
-            with or without camera.mp4. Ignored in continuous mode.
-        mip_filter: The renderer's texture filter (:class:`~taunav.sim.camera.MipFilter`):
-            the default ``linear-u`` blends two mip levels along the surface; ``nearest``
-            fetches one (a little softer, never aliasing) and renders about a third faster,
-            for long sweeps where that matters more than texture fidelity.
-    """
-
-    physics_hz: float = 100.0
-    time_limit_s: float = 0.0
+    physics_hz: Annotated[float, Field(gt=0.0)] = 100.0
+    """Maximum physics step rate."""
+    time_limit_s: Annotated[float, Field(ge=0.0)] = 0.0
+    """Episode time limit; 0 = the world's own."""
     skip_unused_frames: bool = True
+    """Render and track only the frames the controller can use
+    (:meth:`~taunav.control.SpaController.needs_frame`): in Sense-Perceive-Act mode the act phase's
+    frames but its last are physics only. The controller then sees exactly the flow it would
+    otherwise pool, except that the tracker starts afresh at each sense phase instead of carrying
+    its tracks through the act phase. With a video every frame is still rendered, but only these
+    are tracked, so the run is the same with or without camera.mp4. Ignored in continuous mode."""
     mip_filter: MipFilter = MipFilter.LINEAR_U
-
-    def __post_init__(self) -> None:
-        if not (math.isfinite(self.physics_hz) and self.physics_hz > 0.0):
-            msg = f"sim.physics_hz: expected a positive number, got {self.physics_hz}"
-            raise ConfigError(msg)
-        if not (math.isfinite(self.time_limit_s) and self.time_limit_s >= 0.0):
-            msg = f"sim.time_limit_s: expected >= 0 (0 = the world's), got {self.time_limit_s}"
-            raise ConfigError(msg)
-        skip: object = self.skip_unused_frames  # typed callers cannot get this wrong
-        if not isinstance(skip, bool):
-            msg = f"sim.skip_unused_frames: expected true or false, got {skip!r}"
-            raise ConfigError(msg)
-        mip_filter: object = self.mip_filter
-        if not isinstance(mip_filter, MipFilter):
-            names = ", ".join(f.value for f in MipFilter)
-            msg = f"sim.mip_filter: expected one of {names}, got {mip_filter!r}"
-            raise ConfigError(msg)
+    """The renderer's texture filter (:class:`~taunav.sim.camera.MipFilter`): the default
+    ``linear-u`` blends two mip levels along the surface; ``nearest`` fetches one (a little softer,
+    never aliasing) and renders about a third faster, for long sweeps where that matters more than
+    texture fidelity."""
 
 
-@dataclass(frozen=True)
+@config_section()
 class RunConfig:
     """Everything that configures a closed-loop run; dotted keys are the ``--set`` keys.
 
     ``camera.*``, ``robot.*`` (``robot.speed_mps`` is the cruising speed the controller
     commands), ``spa.*`` are the contract keys of DESIGN.md section 7.
-
-    Attributes:
-        camera: Camera model and mounting.
-        robot: Kinematic model, limits and cruising speed.
-        sim: Physics rate and time limit.
-        sensor: Camera sensor realism: a profile (``ideal``, ``indoor``, ``dim``) and
-            overrides of its numbers (shading, vignetting, motion blur, gain, noise, gamma,
-            dropped frames); lens distortion is ``camera.k1``, ``camera.k2``.
-        perception: Feature tracker.
-        tau: Region filtering (trim, minimum count, early trim).
-        layout: Region layout preset.
-        spa: Sense-Perceive-Act timing.
-        laws: Motion primitive gains.
-        scene: Scene classification thresholds.
-        safety: Lost-perception handling.
-        obstacle: Obstacle avoidance manoeuvre.
-        recovery: Leaving a stop (creep, back off, turn), phantom centre taus, blocked.
     """
 
     camera: CameraConfig = field(default_factory=CameraConfig)
+    """Camera model and mounting."""
     robot: RobotConfig = field(default_factory=RobotConfig)
+    """Kinematic model, limits and cruising speed."""
     sim: SimConfig = field(default_factory=SimConfig)
+    """Physics rate and time limit."""
     sensor: SensorConfig = field(default_factory=SensorConfig)
+    """Camera sensor realism: a profile (``ideal``, ``indoor``, ``dim``) and overrides of its
+    numbers (shading, vignetting, motion blur, gain, noise, gamma, dropped frames); lens distortion
+    is ``camera.k1``, ``camera.k2``."""
     perception: TrackerConfig = field(default_factory=TrackerConfig)
+    """Feature tracker."""
     tau: TauFilterConfig = field(default_factory=TauFilterConfig)
+    """Region filtering (trim, minimum count, early trim)."""
     layout: LayoutPreset = LayoutPreset.REFERENCE
+    """Region layout preset."""
     spa: SpaConfig = field(default_factory=SpaConfig)
+    """Sense-Perceive-Act timing."""
     laws: LawsConfig = field(default_factory=LawsConfig)
+    """Motion primitive gains."""
     scene: SceneConfig = field(default_factory=SceneConfig)
+    """Scene classification thresholds."""
     safety: SafetyConfig = field(default_factory=SafetyConfig)
+    """Lost-perception handling."""
     obstacle: ObstacleConfig = field(default_factory=ObstacleConfig)
+    """Obstacle avoidance manoeuvre."""
     recovery: RecoveryConfig = field(default_factory=RecoveryConfig)
+    """Leaving a stop (creep, back off, turn), phantom centre taus, blocked."""
 
     def controller(self) -> ControllerConfig:
         """The controller's part of the configuration."""

@@ -73,11 +73,13 @@ class NumberWords(NamedTuple):
         type: For a value that is not a number (``"a number"``).
         finite: For NaN or an infinity.
         range: For a number out of its range.
+        integer: For an integer field's value of the wrong type or out of its range.
     """
 
     type: str
     finite: str
     range: str
+    integer: str = "an integer"
 
 
 #: The words of most sections: ``expected a finite number > 0, got -1.0``.
@@ -89,6 +91,7 @@ _RANGE_ERRORS: Final = frozenset(
 )
 _MISSING: Final = frozenset(
     {
+        "missing",
         "missing_argument",
         "missing_keyword_only_argument",
         "missing_positional_only_argument",
@@ -130,30 +133,46 @@ def _bounds(metadata: list[Any]) -> tuple[float | None, bool, float | None, bool
     return low, low_open, high, high_open
 
 
+def _bound_text(bound: float) -> str:
+    """A bound as written: 60, 1000000, 0.5, 6.28319."""
+    return str(int(bound)) if bound.is_integer() else f"{bound:g}"
+
+
 def _range_text(metadata: list[Any]) -> str:
     """``in (0, 60]``, ``> 0``, ``<= 1`` or "" for a field's constraints."""
     low, low_open, high, high_open = _bounds(metadata)
     if low is not None and high is not None:
         left, right = "(" if low_open else "[", ")" if high_open else "]"
-        return f"in {left}{low:g}, {high:g}{right}"
+        return f"in {left}{_bound_text(low)}, {_bound_text(high)}{right}"
     if low is not None:
-        return f"{'>' if low_open else '>='} {low:g}"
+        return f"{'>' if low_open else '>='} {_bound_text(low)}"
     if high is not None:
-        return f"{'<' if high_open else '<='} {high:g}"
+        return f"{'<' if high_open else '<='} {_bound_text(high)}"
     return ""
+
+
+def _unwrap(annotation: Any) -> tuple[Any, list[Any]]:
+    """(type, constraints) of ``Annotated[X, Field(gt=0)]``, of ``... | None`` too."""
+    annotation = _optional(annotation)
+    if typing.get_origin(annotation) is not typing.Annotated:
+        return annotation, []
+    base, *extra = typing.get_args(annotation)
+    metadata: list[Any] = []
+    for entry in extra:
+        metadata.extend(getattr(entry, "metadata", [entry]))
+    return _optional(base), metadata
+
+
+def _constraints(info: FieldInfo) -> tuple[Any, list[Any]]:
+    """(type, constraints) of a field, whether the constraints sit outside ``| None`` or in."""
+    base, metadata = _unwrap(info.annotation)
+    return base, [*info.metadata, *metadata]
 
 
 def _item(annotation: Any) -> tuple[Any, list[Any]]:
     """(type, constraints) of one element of ``tuple[Annotated[int, Field(ge=1)], ...]``."""
     args = typing.get_args(annotation)
-    item = args[0] if args else annotation
-    if typing.get_origin(item) is typing.Annotated:
-        base, *extra = typing.get_args(item)
-        metadata: list[Any] = []
-        for entry in extra:
-            metadata.extend(getattr(entry, "metadata", [entry]))
-        return base, metadata
-    return item, []
+    return _unwrap(args[0] if args else annotation)
 
 
 def field_range(cls: type, name: str) -> str:
@@ -161,11 +180,12 @@ def field_range(cls: type, name: str) -> str:
     info = section_fields(cls).get(name)
     if info is None:
         return ""
-    text = _range_text(info.metadata)
+    annotation, metadata = _constraints(info)
+    text = _range_text(metadata)
     if text:
         return text.removeprefix("in ")
-    if typing.get_origin(_optional(info.annotation)) is tuple:
-        item = _range_text(_item(_optional(info.annotation))[1]).removeprefix("in ")
+    if typing.get_origin(annotation) is tuple:
+        item = _range_text(_item(annotation)[1]).removeprefix("in ")
         return f"{item} each" if item else ""
     return ""
 
@@ -195,6 +215,8 @@ def _section_error(  # noqa: PLR0911  # one return per kind of error
     if kind in _MISSING:  # what a plain dataclass raises for a call without a required field
         return TypeError(f"{cls.__name__}(): {error['msg'].lower()}: {'.'.join(map(str, loc))}")
     fields = section_fields(cls)
+    if loc and isinstance(loc[0], int) and loc[0] < len(fields):  # a positional argument
+        loc = (list(fields)[loc[0]], *loc[1:])
     name = str(loc[0]) if loc else ""
     where = f"{prefix}.{name}" if prefix else name
     where += "".join(f"[{part}]" for part in loc[1:] if isinstance(part, int))
@@ -204,7 +226,7 @@ def _section_error(  # noqa: PLR0911  # one return per kind of error
     info = fields.get(name)
     if info is None:
         return ConfigError(f"{where or cls.__name__}: {error['msg']}, got {value!r}")
-    annotation, metadata = _optional(info.annotation), list(info.metadata)
+    annotation, metadata = _constraints(info)
     if len(loc) > 1 and typing.get_origin(annotation) is tuple:
         annotation, metadata = _item(annotation)
     rng = _range_text(metadata)
@@ -217,7 +239,7 @@ def _section_error(  # noqa: PLR0911  # one return per kind of error
         hint = did_you_mean(value, names) if isinstance(value, str) else ""
         return ConfigError(f"{where}: expected one of {', '.join(names)}, got {value!r}{hint}")
     if annotation is int and (kind in _TYPE_ERRORS or kind in _RANGE_ERRORS):
-        return ConfigError(f"{where}: expected an integer{rng}, got {value!r}")
+        return ConfigError(f"{where}: expected {words.integer}{rng}, got {value!r}")
     if kind in _TYPE_ERRORS or kind in _RANGE_ERRORS or kind == "finite_number":
         word = words.type if kind in _TYPE_ERRORS else words.range
         if kind == "finite_number":

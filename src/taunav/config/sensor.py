@@ -26,11 +26,12 @@ for ``duration_s`` seconds of simulated time; the simulator applies them frame b
 from __future__ import annotations
 
 import dataclasses
-import math
-from dataclasses import dataclass
 from enum import Enum
-from typing import Final
+from typing import Annotated, Any, Final
 
+from pydantic import BeforeValidator, Field
+
+from taunav.config.section import config_section
 from taunav.errors import ConfigError, did_you_mean
 
 __all__ = [
@@ -42,7 +43,6 @@ __all__ = [
     "SensorFault",
     "SensorProfile",
     "check_faults",
-    "check_gyro",
     "check_shading",
 ]
 
@@ -91,109 +91,56 @@ class FaultKind(Enum):
     DROP_BURST = "drop_burst"
 
 
-def _number(
-    name: str, value: object, *, low: float, high: float = math.inf, open_high: bool = False
-) -> float:
-    """The value as a float in [low, high] ([low, high) if open_high), else a ConfigError."""
-    number = math.nan
-    if not isinstance(value, bool) and isinstance(value, int | float):
-        number = float(value)
-    inside = (
-        math.isfinite(number) and low <= number and (number < high if open_high else number <= high)
-    )
-    if not inside:
-        bound = ")" if open_high else "]"
-        where = f">= {low:g}" if high == math.inf else f"in [{low:g}, {high:g}{bound}"
-        msg = f"sensor.{name}: expected a finite number {where}, got {value!r}"
+def _fault_kind(kind: object) -> object:
+    """A fault's kind from its name (any case), with a "did you mean" for a misspelt one."""
+    if isinstance(kind, FaultKind):
+        return kind
+    found = next((k for k in FaultKind if str(kind).lower() == k.value), None)
+    if found is None:
+        names = [k.value for k in FaultKind]
+        msg = f"kind: expected one of {', '.join(names)}, got {kind!r}{did_you_mean(kind, names)}"
         raise ConfigError(msg)
-    return number
+    return found
 
 
-def check_shading(shading: object, shading_falloff_m: object) -> tuple[float, float]:
-    """Validated (shading, shading_falloff_m) (the renderer's options use this too).
-
-    Raises:
-        ConfigError: Naming ``sensor.shading`` or ``sensor.shading_falloff_m``.
-    """
-    return (
-        _number("shading", shading, low=0.0, high=1.0),
-        _number("shading_falloff_m", shading_falloff_m, low=0.0),
-    )
-
-
-def check_gyro(noise_radps: object, bias_radps: object) -> tuple[float, float]:
-    """Validated (gyro_noise_radps, gyro_bias_radps).
-
-    Raises:
-        ConfigError: Naming ``sensor.gyro_noise_radps`` (a finite number >= 0) or
-            ``sensor.gyro_bias_radps`` (a finite number).
-    """
-    bias = math.nan
-    if not isinstance(bias_radps, bool) and isinstance(bias_radps, int | float):
-        bias = float(bias_radps)
-    if not math.isfinite(bias):
-        msg = f"sensor.gyro_bias_radps: expected a finite number (rad/s), got {bias_radps!r}"
-        raise ConfigError(msg)
-    return _number("gyro_noise_radps", noise_radps, low=0.0), bias
+#: A number >= 0 (noise, jitter, times, distances).
+NonNegative = Annotated[float, Field(ge=0.0)]
+#: A number > 0.
+Positive = Annotated[float, Field(gt=0.0)]
+#: A probability or fraction of light lost, in [0, 1).
+Fraction = Annotated[float, Field(ge=0.0, lt=1.0)]
+#: The strength of the camera-borne light, in [0, 1].
+Strength = Annotated[float, Field(ge=0.0, le=1.0)]
+#: Renders averaged over one exposure.
+BlurSamples = Annotated[int, Field(ge=2, le=_MAX_BLUR_SAMPLES)]
+#: Encoding gamma.
+Gamma = Annotated[float, Field(ge=1.0, le=4.0)]
 
 
-def _fault_number(name: str, value: object, *, positive: bool) -> float:
-    """A fault's time or gain as a float (> 0 if positive, else >= 0), else a ConfigError.
-
-    The message names the field only (``duration_s: ...``); the configuration loader puts the
-    fault's key path in front (``sensor.faults[2].duration_s: ...``).
-    """
-    number = math.nan
-    if not isinstance(value, bool) and isinstance(value, int | float):
-        number = float(value)
-    if not (math.isfinite(number) and (number > 0.0 if positive else number >= 0.0)):
-        bound = "> 0" if positive else ">= 0"
-        msg = f"{name}: expected a finite number {bound}, got {value!r}"
-        raise ConfigError(msg)
-    return number
-
-
-@dataclass(frozen=True, kw_only=True)
+@config_section(prefix="", kw_only=True)
 class SensorFault:
     """One camera fault: ``kind`` from ``at_s`` for ``duration_s`` seconds of simulated time.
 
     A frame with stamp t is affected when ``at_s <= t < at_s + duration_s``. Errors name the
     field (``duration_s: expected ...``); from a configuration file or ``--set`` they name the
     whole key path (``sensor.faults[2].duration_s: ...``).
-
-    Attributes:
-        kind: What goes wrong (:class:`FaultKind`; a name is accepted, e.g. ``"blackout"``).
-        at_s: Start, seconds of simulated time since the episode's reset, >= 0.
-        duration_s: Length, seconds, > 0.
-        gain: Exposure gain during an ``exposure_step``, > 0 (2.5 = two and a half times the
-            light, bright surfaces saturate; 0.2 = dark frames); None for every other kind.
     """
 
-    kind: FaultKind
-    at_s: float
-    duration_s: float
-    gain: float | None = None
+    kind: Annotated[FaultKind, BeforeValidator(_fault_kind)]
+    """What goes wrong (:class:`FaultKind`; a name is accepted, e.g. ``"blackout"``)."""
+    at_s: NonNegative
+    """Start, seconds of simulated time since the episode's reset."""
+    duration_s: Positive
+    """Length, seconds."""
+    gain: Positive | None = None
+    """Exposure gain during an ``exposure_step`` (2.5 = two and a half times the light, bright
+    surfaces saturate; 0.2 = dark frames); None for every other kind."""
 
     def __post_init__(self) -> None:
-        kind: object = self.kind
-        if not isinstance(kind, FaultKind):
-            names = [k.value for k in FaultKind]
-            found = next((k for k in FaultKind if str(kind).lower() == k.value), None)
-            if found is None:
-                msg = (
-                    f"kind: expected one of {', '.join(names)}, got {kind!r}"
-                    f"{did_you_mean(kind, names)}"
-                )
-                raise ConfigError(msg)
-            object.__setattr__(self, "kind", found)
-        object.__setattr__(self, "at_s", _fault_number("at_s", self.at_s, positive=False))
-        duration = _fault_number("duration_s", self.duration_s, positive=True)
-        object.__setattr__(self, "duration_s", duration)
         if self.kind is FaultKind.EXPOSURE_STEP:
             if self.gain is None:
                 msg = "gain: an exposure_step needs a gain > 0 (e.g. 2.5), got none"
                 raise ConfigError(msg)
-            object.__setattr__(self, "gain", _fault_number("gain", self.gain, positive=True))
         elif self.gain is not None:
             msg = (
                 f"gain: only an exposure_step takes a gain, got {self.gain!r} for {self.kind.value}"
@@ -222,80 +169,50 @@ def check_faults(faults: object) -> tuple[SensorFault, ...]:
     return tuple(faults)
 
 
-@dataclass(frozen=True, kw_only=True)
+@config_section(prefix="sensor", kw_only=True)
 class SensorEffects:
     """The resolved sensor numbers the simulator applies (:meth:`SensorConfig.resolve`).
 
     The defaults switch every effect on the frames off (the gyro is a Jackal's). Gains and noise
     act on the renderer's gray levels as they are; ``gamma`` > 1 treats them as linear light and
     encodes the result last.
-
-    Attributes:
-        noise_std_gray: Standard deviation of additive Gaussian pixel noise, gray levels (0-255,
-            before gamma), >= 0.
-        gain_jitter: Standard deviation of the log of the per-frame exposure gain, >= 0: each
-            frame is multiplied by exp(N(0, gain_jitter^2)), e.g. 0.05 for about +-5 %.
-        exposure_s: Exposure time over which motion blurs the image, s, >= 0; 0 = no blur. At
-            most one frame period (the environment checks).
-        blur_samples: Renders averaged over the exposure when exposure_s > 0, 2-64.
-        drop_probability: Probability that a frame is dropped, in [0, 1).
-        shading: Strength of the light carried at the camera, in [0, 1]: a surface's
-            radiance is scaled by (1 - shading) + shading * cos(incidence) / falloff
-            (docs/sensor.md); 0 = flat (off).
-        shading_falloff_m: Distance at which the camera-borne light halves, metres, >= 0:
-            falloff = 1 + distance / shading_falloff_m; 0 = no falloff.
-        vignetting: Fraction of the light lost in the image corners, in [0, 1): a cos^4-shaped
-            radial gain, 1 at the principal point and 1 - vignetting in the farthest corner.
-        gamma: Encoding gamma, in [1, 4]: out = 255 (v / 255)^(1 / gamma); 1 = linear (off),
-            2.2 = the usual camera encoding.
-        faults: Camera faults in time (:class:`SensorFault`), applied frame by frame by the
-            simulator (:mod:`taunav.sim.faults`); none by default.
-        gyro_noise_radps: Standard deviation of the gyro's Gaussian noise on each reading (the
-            mean yaw rate over a frame period), rad/s, >= 0; 0 = none. Not a frame effect:
-            the default is a Jackal's gyro (:data:`JACKAL_GYRO_NOISE_RADPS`).
-        gyro_bias_radps: Constant offset of every gyro reading, rad/s, finite (either sign);
-            0 = none. Default :data:`JACKAL_GYRO_BIAS_RADPS`.
     """
 
-    noise_std_gray: float = 0.0
-    gain_jitter: float = 0.0
-    exposure_s: float = 0.0
-    blur_samples: int = 3
-    drop_probability: float = 0.0
-    shading: float = 0.0
-    shading_falloff_m: float = 0.0
-    vignetting: float = 0.0
-    gamma: float = 1.0
-    faults: tuple[SensorFault, ...] = ()
-    gyro_noise_radps: float = JACKAL_GYRO_NOISE_RADPS
+    noise_std_gray: NonNegative = 0.0
+    """Standard deviation of additive Gaussian pixel noise, gray levels (0-255, before gamma), >=
+    0."""
+    gain_jitter: NonNegative = 0.0
+    """Standard deviation of the log of the per-frame exposure gain: each frame is multiplied
+    by exp(N(0, gain_jitter^2)), e.g. 0.05 for about +-5 %."""
+    exposure_s: NonNegative = 0.0
+    """Exposure time over which motion blurs the image, s; 0 = no blur. At most one frame
+    period (the environment checks)."""
+    blur_samples: BlurSamples = 3
+    """Renders averaged over the exposure when exposure_s > 0."""
+    drop_probability: Fraction = 0.0
+    """Probability that a frame is dropped."""
+    shading: Strength = 0.0
+    """Strength of the light carried at the camera: a surface's radiance is scaled by (1
+    - shading) + shading * cos(incidence) / falloff (docs/sensor.md); 0 = flat (off)."""
+    shading_falloff_m: NonNegative = 0.0
+    """Distance at which the camera-borne light halves, metres: falloff = 1 + distance /
+    shading_falloff_m; 0 = no falloff."""
+    vignetting: Fraction = 0.0
+    """Fraction of the light lost in the image corners: a cos^4-shaped radial gain, 1 at
+    the principal point and 1 - vignetting in the farthest corner."""
+    gamma: Gamma = 1.0
+    """Encoding gamma: out = 255 (v / 255)^(1 / gamma); 1 = linear (off), 2.2 = the
+    usual camera encoding."""
+    faults: Annotated[tuple[SensorFault, ...], BeforeValidator(check_faults)] = ()
+    """Camera faults in time (:class:`SensorFault`), applied frame by frame by the simulator
+    (:mod:`taunav.sim.faults`); none by default."""
+    gyro_noise_radps: NonNegative = JACKAL_GYRO_NOISE_RADPS
+    """Standard deviation of the gyro's Gaussian noise on each reading (the mean yaw rate over a
+    frame period), rad/s; 0 = none. Not a frame effect: the default is a Jackal's gyro
+    (:data:`JACKAL_GYRO_NOISE_RADPS`)."""
     gyro_bias_radps: float = JACKAL_GYRO_BIAS_RADPS
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "faults", check_faults(self.faults))
-        noise, bias = check_gyro(self.gyro_noise_radps, self.gyro_bias_radps)
-        object.__setattr__(self, "gyro_noise_radps", noise)
-        object.__setattr__(self, "gyro_bias_radps", bias)
-        for name in ("noise_std_gray", "gain_jitter", "exposure_s"):
-            object.__setattr__(self, name, _number(name, getattr(self, name), low=0.0))
-        samples: object = self.blur_samples
-        if (
-            isinstance(samples, bool)
-            or not isinstance(samples, int)
-            or not 2 <= samples <= _MAX_BLUR_SAMPLES
-        ):
-            msg = (
-                f"sensor.blur_samples: expected an integer in [2, {_MAX_BLUR_SAMPLES}], "
-                f"got {samples!r}"
-            )
-            raise ConfigError(msg)
-        drop = _number("drop_probability", self.drop_probability, low=0.0, high=1.0, open_high=True)
-        object.__setattr__(self, "drop_probability", drop)
-        shading, falloff = check_shading(self.shading, self.shading_falloff_m)
-        object.__setattr__(self, "shading", shading)
-        object.__setattr__(self, "shading_falloff_m", falloff)
-        vignetting = _number("vignetting", self.vignetting, low=0.0, high=1.0, open_high=True)
-        object.__setattr__(self, "vignetting", vignetting)
-        object.__setattr__(self, "gamma", _number("gamma", self.gamma, low=1.0, high=4.0))
+    """Constant offset of every gyro reading, rad/s, finite (either sign); 0 = none. Default
+    :data:`JACKAL_GYRO_BIAS_RADPS`."""
 
     @property
     def enabled(self) -> bool:
@@ -318,6 +235,17 @@ class SensorEffects:
     def ideal(self) -> bool:
         """Whether nothing at all changes the renderer's frames (shading and faults included)."""
         return not self.enabled and self.shading == 0.0 and not self.faults
+
+
+def check_shading(shading: object, shading_falloff_m: object) -> tuple[float, float]:
+    """Validated (shading, shading_falloff_m) (the renderer's options use this too).
+
+    Raises:
+        ConfigError: Naming ``sensor.shading`` or ``sensor.shading_falloff_m``.
+    """
+    given: dict[str, Any] = {"shading": shading, "shading_falloff_m": shading_falloff_m}
+    effects = SensorEffects(**given)
+    return effects.shading, effects.shading_falloff_m
 
 
 #: The numbers of each profile (docs/sensor.md explains the choices).
@@ -346,7 +274,7 @@ _PROFILES: Final[dict[SensorProfile, SensorEffects]] = {
 }
 
 
-@dataclass(frozen=True, kw_only=True)
+@config_section(prefix="sensor", kw_only=True)
 class SensorConfig:
     """Camera sensor realism: a profile and per-number overrides (default: ``ideal``, all off).
 
@@ -354,65 +282,52 @@ class SensorConfig:
     replaces it (``sensor: {profile: indoor, noise_std_gray: 2}``). The numbers are checked when
     the section is made; :meth:`resolve` returns them. Lens distortion is ``camera.k1``,
     ``camera.k2``.
-
-    Attributes:
-        profile: Named numbers: ``ideal`` (everything off, the renderer's frames bit for bit),
-            ``indoor`` (an ordinary camera in a lit room) or ``dim`` (a dim room: longer
-            exposure, more gain, more noise); docs/sensor.md lists them.
-        noise_std_gray: Gaussian pixel noise, standard deviation in gray levels (0-255, before
-            gamma), >= 0. Profiles: ideal 0, indoor 5, dim 9.
-        gain_jitter: Standard deviation of the log of the per-frame exposure gain (auto
-            exposure flicker), >= 0. Profiles: 0, 0.08, 0.12.
-        exposure_s: Exposure time, s, over which motion blurs the frame, >= 0 and at most one
-            frame period (1 / camera.rate_hz); 0 = no blur. Profiles: 0, 1/120, 1/60.
-        blur_samples: Renders averaged over the exposure, integer 2-64. Profiles: 3.
-        drop_probability: Probability that a frame is dropped (the last one is repeated and
-            flagged), in [0, 1). Profiles: 0, 0.03, 0.05.
-        shading: Strength of a light at the camera, in [0, 1]: surfaces seen at a grazing angle
-            or far away are darker, radiance times (1 - shading) + shading * cos(incidence) /
-            (1 + distance / shading_falloff_m); 0 = flat. Profiles: 0, 0.5, 0.7.
-        shading_falloff_m: Distance at which that light halves, metres, >= 0; 0 = no falloff.
-            Profiles: 0, 10, 6.
-        vignetting: Fraction of light lost in the image's farthest corner, in [0, 1), with a
-            cos^4-shaped fall from the principal point. Profiles: 0, 0.25, 0.4.
-        gamma: Encoding gamma, in [1, 4], for worlds whose gray levels are linear light: out =
-            255 (v / 255)^(1 / gamma); 1 = off. The bundled worlds' gray levels are already
-            what a camera delivers, so every profile keeps 1 (docs/sensor.md).
-        faults: Camera faults in time, a list of mappings with ``kind`` (blackout, freeze,
-            exposure_step, occlude_left, occlude_right, drop_burst), ``at_s`` (>= 0),
-            ``duration_s`` (> 0) and, for exposure_step only, ``gain`` (> 0); e.g.
-            ``[{kind: blackout, at_s: 8.0, duration_s: 1.0}]``. Default none; no profile has
-            any (docs/sensor.md "Faults").
-        gyro_noise_radps: The robot's gyro: standard deviation of the Gaussian noise of each
-            reading (the mean yaw rate over a frame period), rad/s, >= 0. Default 0.005, a
-            Jackal's MEMS gyro on a moving skid-steer base, in every profile (the profiles are
-            the camera's); 0 = a perfect gyro. Read by ``perception.derotation = imu``.
-        gyro_bias_radps: The gyro's constant offset, rad/s, finite, either sign. Default
-            0.003, the residual bias of a MEMS gyro zeroed at start-up; 0 = none.
     """
 
     profile: SensorProfile = SensorProfile.IDEAL
-    noise_std_gray: float | None = None
-    gain_jitter: float | None = None
-    exposure_s: float | None = None
-    blur_samples: int | None = None
-    drop_probability: float | None = None
-    shading: float | None = None
-    shading_falloff_m: float | None = None
-    vignetting: float | None = None
-    gamma: float | None = None
-    faults: tuple[SensorFault, ...] = ()
-    gyro_noise_radps: float = JACKAL_GYRO_NOISE_RADPS
+    """Named numbers: ``ideal`` (everything off, the renderer's frames bit for bit), ``indoor`` (an
+    ordinary camera in a lit room) or ``dim`` (a dim room: longer exposure, more gain, more noise);
+    docs/sensor.md lists them."""
+    noise_std_gray: NonNegative | None = None
+    """Gaussian pixel noise, standard deviation in gray levels (0-255, before gamma).
+    Profiles: ideal 0, indoor 5, dim 9."""
+    gain_jitter: NonNegative | None = None
+    """Standard deviation of the log of the per-frame exposure gain (auto exposure flicker).
+    Profiles: 0, 0.08, 0.12."""
+    exposure_s: NonNegative | None = None
+    """Exposure time, s, over which motion blurs the frame, at most one frame period (1 /
+    camera.rate_hz); 0 = no blur. Profiles: 0, 1/120, 1/60."""
+    blur_samples: BlurSamples | None = None
+    """Renders averaged over the exposure. Profiles: 3."""
+    drop_probability: Fraction | None = None
+    """Probability that a frame is dropped (the last one is repeated and flagged).
+    Profiles: 0, 0.03, 0.05."""
+    shading: Strength | None = None
+    """Strength of a light at the camera: surfaces seen at a grazing angle or far away
+    are darker, radiance times (1 - shading) + shading * cos(incidence) / (1 + distance /
+    shading_falloff_m); 0 = flat. Profiles: 0, 0.5, 0.7."""
+    shading_falloff_m: NonNegative | None = None
+    """Distance at which that light halves, metres; 0 = no falloff. Profiles: 0, 10, 6."""
+    vignetting: Fraction | None = None
+    """Fraction of light lost in the image's farthest corner, with a cos^4-shaped fall
+    from the principal point. Profiles: 0, 0.25, 0.4."""
+    gamma: Gamma | None = None
+    """Encoding gamma, for worlds whose gray levels are linear light: out = 255 (v /
+    255)^(1 / gamma); 1 = off. The bundled worlds' gray levels are already what a camera delivers,
+    so every profile keeps 1 (docs/sensor.md)."""
+    faults: Annotated[tuple[SensorFault, ...], BeforeValidator(check_faults)] = ()
+    """Camera faults in time, a list of mappings with ``kind`` (blackout, freeze, exposure_step,
+    occlude_left, occlude_right, drop_burst), ``at_s`` (>= 0), ``duration_s`` (> 0) and, for
+    exposure_step only, ``gain`` (> 0); e.g. ``[{kind: blackout, at_s: 8.0, duration_s: 1.0}]``.
+    Default none; no profile has any (docs/sensor.md "Faults")."""
+    gyro_noise_radps: NonNegative = JACKAL_GYRO_NOISE_RADPS
+    """The robot's gyro: standard deviation of the Gaussian noise of each reading (the mean yaw
+    rate over a frame period), rad/s. Default 0.005, a Jackal's MEMS gyro on a moving
+    skid-steer base, in every profile (the profiles are the camera's); 0 = a perfect gyro. Read by
+    ``perception.derotation = imu``."""
     gyro_bias_radps: float = JACKAL_GYRO_BIAS_RADPS
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "faults", check_faults(self.faults))
-        profile: object = self.profile
-        if not isinstance(profile, SensorProfile):
-            names = ", ".join(p.value for p in SensorProfile)
-            msg = f"sensor.profile: expected one of {names}, got {profile!r}"
-            raise ConfigError(msg)
-        self.resolve()  # the numbers are checked once, where they are resolved
+    """The gyro's constant offset, rad/s, finite, either sign. Default 0.003, the residual bias of
+    a MEMS gyro zeroed at start-up; 0 = none."""
 
     def resolve(self) -> SensorEffects:
         """The profile's numbers with the given overrides.

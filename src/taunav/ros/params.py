@@ -19,16 +19,17 @@ from __future__ import annotations
 import dataclasses
 import enum
 import inspect
-import math
 import re
 import types
 import typing
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import TYPE_CHECKING, Any, Final, Protocol
+from typing import TYPE_CHECKING, Annotated, Any, Final, Protocol
+
+from pydantic import Field
 
 from taunav.config import RunConfig, apply_overrides, config_keys
-from taunav.config.section import field_description, field_range, is_section
+from taunav.config.section import config_section, field_description, field_range, is_section
 from taunav.errors import ConfigError, did_you_mean
 
 if TYPE_CHECKING:
@@ -47,37 +48,18 @@ __all__ = [
 ]
 
 
-@dataclass(frozen=True)
+@config_section()
 class NodeOptions:
-    """Options of the ROS nodes that are not part of a run's configuration (keys ``node.*``).
-
-    Attributes:
-        undistort: Undistort feature positions with the camera's distortion coefficients
-            (CameraInfo ``d`` or the calibration YAML) before tau (tau_computation, combined).
-        yaw_rate_max_age_s: With perception.derotation = imu, the oldest yaw-rate sample a
-            frame may use, seconds after the sample's stamp, > 0: a frame whose interval holds
-            no sample takes the latest one (an odometry slower than the camera) if it is at
-            most this old; otherwise, or before any, the frame is used without derotation
-            and the node warns (tau_computation, combined).
-    """
+    """Options of the ROS nodes that are not part of a run's configuration (keys ``node.*``)."""
 
     undistort: bool = False
-    yaw_rate_max_age_s: float = 0.2
-
-    def __post_init__(self) -> None:
-        undistort: object = self.undistort
-        if not isinstance(undistort, bool):
-            msg = f"NodeOptions.undistort: expected true or false, got {self.undistort!r}"
-            raise ConfigError(msg)
-        age: object = self.yaw_rate_max_age_s
-        number = float(age) if isinstance(age, int | float) and not isinstance(age, bool) else 0.0
-        if not (math.isfinite(number) and number > 0.0):
-            msg = (
-                "NodeOptions.yaw_rate_max_age_s: expected a finite number of seconds > 0, "
-                f"got {self.yaw_rate_max_age_s!r}"
-            )
-            raise ConfigError(msg)
-        object.__setattr__(self, "yaw_rate_max_age_s", number)
+    """Undistort feature positions with the camera's distortion coefficients (CameraInfo ``d`` or
+    the calibration YAML) before tau (tau_computation, combined)."""
+    yaw_rate_max_age_s: Annotated[float, Field(gt=0.0)] = 0.2
+    """With perception.derotation = imu, the oldest yaw-rate sample a frame may use, seconds after
+    the sample's stamp: a frame whose interval holds no sample takes the latest one (an odometry
+    slower than the camera) if it is at most this old; otherwise, or before any, the frame is used
+    without derotation and the node warns (tau_computation, combined)."""
 
 
 class ParamType(enum.Enum):
