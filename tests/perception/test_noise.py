@@ -11,7 +11,7 @@ import pytest
 from taunav.config.perception import Derotation
 from taunav.errors import ConfigError
 from taunav.perception import FeatureTracker, TrackerConfig
-from taunav.perception.flow import significance_cells
+from taunav.perception.flow import _span_velocity, significance_cells
 from taunav.perception.noise import estimate_noise_std, frame_mean_gray
 
 from .synth import texture
@@ -270,3 +270,33 @@ def test_derotation_keeps_the_flow_per_frame() -> None:
     imu = flows(TrackerConfig(derotation=Derotation.IMU), frames)
     per_frame = flows(TrackerConfig(flow_span_s=0.0), frames)
     assert all(np.array_equal(a, b) for a, b in zip(imu, per_frame, strict=True))
+
+
+def test_a_span_reads_the_tau_a_one_frame_flow_reads() -> None:
+    # An approach at constant speed: p = c / tau with c = 1000 px s, tau = 2 s at this frame,
+    # the feature 500 px right of the centre. Over a 0.1 s span it moved c / 2 - c / 2.1 =
+    # 23.81 px: mean velocity 238.1 px/s, |p| / v = 2.1 s = tau + span. One frame (1/60 s)
+    # would have read tau + 1/60 s; the span's velocity is scaled to read that too.
+    # A track spanning one frame is left alone, and so is a still one (zero flow).
+    dt_s, span_s, c, tau_s = 1.0 / 60.0, 0.1, 1000.0, 2.0
+    centre = (375.5, 239.5)
+    moved = np.array([[c / tau_s - c / (tau_s + span_s), 0.0], [3.0, 4.0], [0.0, 0.0]])
+    elapsed = np.array([span_s, dt_s, span_s])
+    points = np.array([[centre[0] + 500.0, centre[1]], [100.0, 100.0], [400.0, 300.0]])
+    velocity = _span_velocity(moved, elapsed, points, dt_s=dt_s, centre_px=centre)
+    assert 500.0 / velocity[0, 0] == pytest.approx(tau_s + dt_s, rel=1e-12)
+    assert velocity[1].tolist() == [3.0 / dt_s, 4.0 / dt_s]
+    assert velocity[2].tolist() == [0.0, 0.0]
+
+
+def test_a_span_under_one_frame_of_tau_stays_continuous_and_increasing() -> None:
+    # Below r = span the factor stays at span / dt = 6: r = 0.05 s reads 0.05 / 6 s, r = 0.1 s
+    # (the joint) reads 1/60 s from either side, and r = 0.2 s reads 0.2 - (0.1 - 1/60) s.
+    dt_s, span_s = 1.0 / 60.0, 0.1
+    radius = 100.0
+    r_s = np.array([0.05, 0.1, 0.2])
+    moved = np.stack([radius / r_s * span_s, np.zeros(3)], axis=1)
+    points = np.array([[radius, 0.0]] * 3)
+    velocity = _span_velocity(moved, np.full(3, span_s), points, dt_s=dt_s, centre_px=(0.0, 0.0))
+    read = radius / velocity[:, 0]
+    assert read == pytest.approx([0.05 * dt_s / span_s, dt_s, 0.2 - span_s + dt_s], rel=1e-12)

@@ -246,6 +246,54 @@ def check_frame(frame: object) -> GrayImage:
     return np.ascontiguousarray(image.reshape(image.shape[0], image.shape[1]), dtype=np.uint8)
 
 
+def _span_velocity(
+    moved_px: npt.NDArray[np.float64],
+    elapsed_s: npt.NDArray[np.float64],
+    points_px: npt.NDArray[np.float64],
+    *,
+    dt_s: float,
+    centre_px: tuple[float, float],
+) -> npt.NDArray[np.float64]:
+    """Each track's velocity over its span, scaled to read the tau a one-frame flow would.
+
+    A span's mean velocity lags: for a feature whose time-to-transit is tau at this frame, an
+    approach at constant speed moves it by ``c / tau - c / (tau + e)`` over a span of ``e``
+    seconds (p = c / tau), so ``|p| / |mean velocity| = tau + e`` exactly, where one frame's
+    displacement gives ``tau + dt`` (:class:`FeaturePosition` CURRENT). Scaling the velocity by
+    ``r / (r - (e - dt))``, ``r = |p| / |mean velocity|``, removes the extra ``e - dt``
+    (+0.083 s at 0.1 s and 60 Hz), so a span changes the noise, not the taus. Below
+    ``r = e`` (a tau under one frame by that model: noise, or a change within the span) the
+    factor stays at its value there, ``e / dt``, which keeps the map from r to the tau read
+    continuous and increasing. p is taken from the image centre: the factor depends on r
+    only through ``(e - dt) / r``, so the principal point's offset hardly matters. A track
+    whose span is one frame (``e = dt``; every track on clean images) is left as it is.
+
+    Args:
+        moved_px: Shape (N, 2), displacement over each span, pixels.
+        elapsed_s: Shape (N,), each span's seconds, >= dt_s.
+        points_px: Shape (N, 2), positions in the current frame, pixels.
+        dt_s: This frame's interval, seconds, > 0.
+        centre_px: (cx, cy), the image centre, pixels.
+
+    Returns:
+        Shape (N, 2), velocities, px/s.
+    """
+    velocity = moved_px / elapsed_s[:, None]
+    spanned = elapsed_s > dt_s
+    if not spanned.any():
+        return velocity
+    speed = np.hypot(velocity[spanned, 0], velocity[spanned, 1])
+    radius = np.hypot(points_px[spanned, 0] - centre_px[0], points_px[spanned, 1] - centre_px[1])
+    elapsed = elapsed_s[spanned]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r_s = radius / speed
+        factor = r_s / np.maximum(r_s - (elapsed - dt_s), r_s * dt_s / elapsed)
+    # Still tracks (zero flow) and features at the centre (r = 0) keep their velocity.
+    factor = np.where(np.isfinite(factor) & (factor > 0.0), factor, 1.0)
+    velocity[spanned] *= factor[:, None]
+    return velocity
+
+
 class FeatureTracker:
     """Frames in, sparse optical flow out (thesis 5.1; DESIGN.md section 8).
 
@@ -423,7 +471,13 @@ class FeatureTracker:
         self._prev_mean_gray = mean
         height, width = gray.shape
         p1_ok = p1[ok].astype(np.float64)
-        velocity = moved_px[ok] / elapsed_s[ok, None]
+        velocity = _span_velocity(
+            moved_px[ok],
+            elapsed_s[ok],
+            p1_ok,
+            dt_s=dt_s,
+            centre_px=((width - 1) / 2, (height - 1) / 2),
+        )
         # A still feature is reported with zero flow: it gives no tau (zero flow has none),
         # but it is seen, so a robot standing in front of texture is not blind. Its track
         # goes on from where LK found it: holding it at p0 would add up the true motion of
