@@ -95,7 +95,6 @@ _MISSING: Final = frozenset(
         "missing_argument",
         "missing_keyword_only_argument",
         "missing_positional_only_argument",
-        "unexpected_positional_argument",
     }
 )
 
@@ -204,16 +203,16 @@ def _enum_type(annotation: Any) -> type[enum.Enum] | None:
     return base if isinstance(base, type) and issubclass(base, enum.Enum) else None
 
 
-def _section_error(  # noqa: PLR0911  # one return per kind of error
-    cls: type, prefix: str, words: NumberWords, error: ErrorDetails
-) -> Exception:
+def _section_error(cls: type, prefix: str, words: NumberWords, error: ErrorDetails) -> Exception:
     """The ConfigError (or TypeError, for a missing argument) of one pydantic error."""
     kind, loc, value = error["type"], error["loc"], error["input"]
     cause = (error.get("ctx") or {}).get("error")
     if isinstance(cause, ConfigError):
         return cause
-    if kind in _MISSING:  # what a plain dataclass raises for a call without a required field
-        return TypeError(f"{cls.__name__}(): {error['msg'].lower()}: {'.'.join(map(str, loc))}")
+    if kind == "unexpected_positional_argument":  # what a plain dataclass raises, a TypeError
+        return TypeError(f"{cls.__name__}(): too many positional arguments")
+    if kind in _MISSING:
+        return TypeError(f"{cls.__name__}(): missing required argument '{loc[0] if loc else ''}'")
     fields = section_fields(cls)
     if loc and isinstance(loc[0], int) and loc[0] < len(fields):  # a positional argument
         loc = (list(fields)[loc[0]], *loc[1:])
@@ -229,6 +228,14 @@ def _section_error(  # noqa: PLR0911  # one return per kind of error
     annotation, metadata = _constraints(info)
     if len(loc) > 1 and typing.get_origin(annotation) is tuple:
         annotation, metadata = _item(annotation)
+    return _value_error(where, annotation, metadata, words, error)
+
+
+def _value_error(
+    where: str, annotation: Any, metadata: list[Any], words: NumberWords, error: ErrorDetails
+) -> ConfigError:
+    """The ConfigError of a value a field refuses (``where`` names it)."""
+    kind, value = error["type"], error["input"]
     rng = _range_text(metadata)
     rng = f" {rng}" if rng else ""
     if kind in ("bool_type", "bool_parsing"):
