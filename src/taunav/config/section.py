@@ -8,10 +8,10 @@ dataclass, so ``dataclasses.replace`` (which validates again) and ``dataclasses.
 it.
 
 The schema is written once, on the fields: the range in ``Annotated[float, Field(gt=0, le=60)]``
-and the description in the docstring under the field (pydantic's ``use_attribute_docstrings``
-puts it into the field's ``description``). docs/config.md (scripts/gen_docs.py) and the ROS
-parameter descriptions (:mod:`taunav.ros.params`) read both from here, through
-:func:`field_description` and :func:`field_range`.
+and the description in the docstring under the field (or ``Field(description=...)``).
+docs/config.md (scripts/gen_docs.py) and the ROS parameter descriptions
+(:mod:`taunav.ros.params`) read both from here, through :func:`field_description` and
+:func:`field_range`.
 
 Every pydantic ``ValidationError`` becomes a :class:`~taunav.errors.ConfigError` naming the key
 (``SpaConfig.alpha_s``, ``camera.hfov_deg``), what was expected (the range) and the value given,
@@ -21,9 +21,13 @@ with a "did you mean" for an unknown key. A ConfigError raised by a section's ow
 
 from __future__ import annotations
 
+import ast
 import dataclasses
 import enum
 import functools
+import inspect
+import itertools
+import sys
 import types
 import typing
 from typing import Any, Final, NamedTuple, TypeVar, cast, dataclass_transform
@@ -57,11 +61,13 @@ T = TypeVar("T")
 #: The pydantic settings of every section. Strict: lax mode would take ``True`` for 1, ``"0.4"``
 #: for 0.4 and 2.0 for the integer 2; the override layer converts text itself, so a section
 #: only ever sees typed values. Enum fields that take their value too say ``Field(strict=False)``.
+#: Not ``use_attribute_docstrings``: pydantic would read every class's source at import (120 ms
+#: of ``import taunav.config`` on the development machine); :func:`field_description` reads the
+#: same docstrings when docs or ROS parameters ask for them.
 SECTION_CONFIG: Final = ConfigDict(
     extra="forbid",
     strict=True,
     allow_inf_nan=False,
-    use_attribute_docstrings=True,
     revalidate_instances="never",
 )
 
@@ -110,9 +116,49 @@ def is_section(cls: object) -> bool:
 
 
 def field_description(cls: type, name: str) -> str:
-    """The description of a section's field (its docstring), "" when it has none."""
+    """The description of a section's field: the docstring under it, "" when it has none."""
     info = section_fields(cls).get(name)
-    return "" if info is None or info.description is None else info.description
+    if info is not None and info.description:
+        return info.description
+    return _field_docstrings(cls).get(name, "")
+
+
+@functools.cache
+def _module_tree(module: str) -> ast.Module | None:
+    """The parsed source of a module, None when its source is not available."""
+    try:
+        source = inspect.getsource(sys.modules[module])
+    except (KeyError, OSError, TypeError):
+        return None
+    return ast.parse(source)
+
+
+@functools.cache
+def _field_docstrings(cls: type) -> dict[str, str]:
+    """``{field: docstring}`` of a class: each string literal right below a field."""
+    tree = _module_tree(cls.__module__)
+    if tree is None:
+        return {}
+    node: ast.AST = tree
+    for part in cls.__qualname__.split("."):
+        found = [
+            n for n in ast.iter_child_nodes(node) if isinstance(n, ast.ClassDef) and n.name == part
+        ]
+        if not found:
+            return {}
+        node = found[0]
+    docs: dict[str, str] = {}
+    body = getattr(node, "body", [])
+    for statement, after in itertools.pairwise(body):
+        if (
+            isinstance(statement, ast.AnnAssign)
+            and isinstance(statement.target, ast.Name)
+            and isinstance(after, ast.Expr)
+            and isinstance(after.value, ast.Constant)
+            and isinstance(after.value.value, str)
+        ):
+            docs[statement.target.id] = inspect.cleandoc(after.value.value)
+    return docs
 
 
 def _bounds(metadata: list[Any]) -> tuple[float | None, bool, float | None, bool]:
