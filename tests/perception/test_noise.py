@@ -11,8 +11,9 @@ import pytest
 from taunav.config.perception import Derotation
 from taunav.errors import ConfigError
 from taunav.perception import FeatureTracker, TrackerConfig
-from taunav.perception.flow import _span_velocity, significance_cells
 from taunav.perception.noise import estimate_noise_std, frame_mean_gray
+from taunav.perception.significance import significance_cells
+from taunav.perception.spans import span_velocity
 
 from .synth import texture
 
@@ -283,7 +284,7 @@ def test_a_span_reads_the_tau_a_one_frame_flow_reads() -> None:
     moved = np.array([[c / tau_s - c / (tau_s + span_s), 0.0], [3.0, 4.0], [0.0, 0.0]])
     elapsed = np.array([span_s, dt_s, span_s])
     points = np.array([[centre[0] + 500.0, centre[1]], [100.0, 100.0], [400.0, 300.0]])
-    velocity = _span_velocity(moved, elapsed, points, dt_s=dt_s, centre_px=centre)
+    velocity = span_velocity(moved, elapsed, points, dt_s=dt_s, centre_px=centre)
     assert 500.0 / velocity[0, 0] == pytest.approx(tau_s + dt_s, rel=1e-12)
     assert velocity[1].tolist() == [3.0 / dt_s, 4.0 / dt_s]
     assert velocity[2].tolist() == [0.0, 0.0]
@@ -297,6 +298,6 @@ def test_a_span_under_one_frame_of_tau_stays_continuous_and_increasing() -> None
     r_s = np.array([0.05, 0.1, 0.2])
     moved = np.stack([radius / r_s * span_s, np.zeros(3)], axis=1)
     points = np.array([[radius, 0.0]] * 3)
-    velocity = _span_velocity(moved, np.full(3, span_s), points, dt_s=dt_s, centre_px=(0.0, 0.0))
+    velocity = span_velocity(moved, np.full(3, span_s), points, dt_s=dt_s, centre_px=(0.0, 0.0))
     read = radius / velocity[:, 0]
     assert read == pytest.approx([0.05 * dt_s / span_s, dt_s, 0.2 - span_s + dt_s], rel=1e-12)

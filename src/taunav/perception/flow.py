@@ -50,6 +50,8 @@ from taunav.perception.noise import (
     estimate_noise_std,
     frame_mean_gray,
 )
+from taunav.perception.significance import significant_flow
+from taunav.perception.spans import TrackHistory, span_velocity
 from taunav.types import FlowField
 
 __all__ = [
@@ -75,26 +77,6 @@ _DETECTOR_MARGIN_PX: Final = MappingProxyType({"orb": 32, "fast": 4, "shi-tomasi
 #: content change would itself bias LK. An auto-exposure flicker of 8 % (std of the log gain)
 #: changes the gain by more than this between 96 % of frame pairs.
 _GAIN_DEAD_BAND: Final = 5e-3
-#: The cells ``flow_significance`` decides in are rings round the image centre (the focus of
-#: expansion of a straight sense phase), cut into sectors: outer radii as fractions of half
-#: the image width, then the sectors of every ring but the innermost, which is one cell.
-#: Why rings, not a grid: a straight motion's flow at radius r is r / tau, so features at
-#: equal radius move alike at equal depth, while a grid cell beside the centre mixes features
-#: 15 px from it (still, at any depth, under the noise) with features 90 px out on a side
-#: wall, and the moving ones carried the still ones past the median test (the phantom
-#: centre taus of central-obstacle under ``sensor.profile=indoor``).
-_CELL_RINGS: Final = (1.0 / 16.0, 1.0 / 8.0, 1.0 / 4.0, 1.0 / 2.0)
-_CELL_SECTORS: Final = 8
-#: The fewest features a cell needs to decide as a whole.
-_MIN_CELL_FEATURES: Final = 5
-#: A sparser cell decides per feature at this times ``flow_significance``: 4 sigma at the
-#: default 3, which a still feature's Rayleigh-distributed ratio passes in 0.03 % of frames
-#: (exp(-4^2 / 2)), not the 1.1 % of 3 sigma. The rings and sectors leave more cells sparse
-#: than the grid did, and at 3 sigma a robot standing still at 188x120 saw a feature stand
-#: out every few frames.
-_SPARSE_CELL_FACTOR: Final = 4.0 / 3.0
-#: Most frames a track's mean velocity spans (``flow_span_s``), whatever the rate.
-_SPAN_FRAMES_MAX: Final = 64
 #: The tracks' flow has changed how the view moves (a turn starts or ends, the robot stops or
 #: starts) when the median over tracks of |this frame's displacement - the span's mean
 #: displacement per frame| / LK's error reaches this. Noise alone gives a median of about 1.2
@@ -145,69 +127,6 @@ class TrackerStats:
     exposure_gain: float = 1.0
 
 
-@dataclass(frozen=True)
-class _TrackHistory:
-    """Where the tracks were on the last frames, for their spans (``flow_span_s``).
-
-    Attributes:
-        points_px: (N, K, 2) positions of the N tracks the next frame is tracked from, in
-            their order, newest first: ``points_px[:, 0]`` is where they are now.
-        depth: (N,) entries of ``points_px`` each track has (1 = found on the newest frame).
-        stamps_s: (K,) stamps of the entries, newest first.
-        segment: Entries since the view's motion last changed (1 = it changed on the newest).
-    """
-
-    points_px: npt.NDArray[np.float64]
-    depth: npt.NDArray[np.intp]
-    stamps_s: npt.NDArray[np.float64]
-    segment: int
-
-    @classmethod
-    def empty(cls) -> _TrackHistory:
-        return cls(np.zeros((0, 0, 2)), np.zeros(0, dtype=np.intp), np.zeros(0), 0)
-
-    def advanced(
-        self, kept: npt.NDArray[np.bool_], points_px: Points, stamp_s: float, *, span_s: float
-    ) -> _TrackHistory:
-        """The history one frame on: the ``kept`` tracks, in order, lead ``points_px``.
-
-        Only the entries a span of ``span_s`` from the next frame can reach are kept (7 at
-        0.1 s and 60 Hz), so the copy made on every frame stays small.
-        """
-        reach = int(np.count_nonzero(self.stamps_s >= stamp_s - span_s - 1e-6))
-        depth_max = min(reach + 1, self.stamps_s.size + 1, _SPAN_FRAMES_MAX)
-        n_kept = int(np.count_nonzero(kept))
-        out = np.zeros((points_px.shape[0], depth_max, 2))
-        out[:, 0] = points_px
-        out[:n_kept, 1:] = self.points_px[kept, : depth_max - 1]
-        depth = np.ones(points_px.shape[0], dtype=np.intp)
-        depth[:n_kept] = np.minimum(self.depth[kept] + 1, depth_max)
-        stamps = np.r_[stamp_s, self.stamps_s[: depth_max - 1]]
-        return _TrackHistory(out, depth, stamps, min(self.segment + 1, depth_max))
-
-    def restarted(self) -> _TrackHistory:
-        """The same history with the view's motion changed on the newest entry."""
-        return _TrackHistory(self.points_px, self.depth, self.stamps_s, 1)
-
-    def _anchor(self, since_s: float) -> npt.NDArray[np.intp]:
-        """Per track, the oldest usable entry stamped at or after ``since_s``."""
-        # 1 us of slack: stamps such as k / 60 s put the span's end a rounding error away.
-        within = int(np.count_nonzero(self.stamps_s >= since_s - 1e-6))
-        limit = max(0, min(within, self.segment) - 1)
-        return np.minimum(self.depth - 1, limit)
-
-    def back(self, since_s: float) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
-        """Per track, the displacement from its anchor (see ``_anchor``) to now, and seconds."""
-        anchor = self._anchor(since_s)
-        rows = np.arange(anchor.size)
-        moved = self.points_px[:, 0] - self.points_px[rows, anchor]
-        return moved, self.stamps_s[0] - self.stamps_s[anchor] if anchor.size else np.zeros(0)
-
-    def frames_back(self, since_s: float) -> npt.NDArray[np.float64]:
-        """Per track, the frame intervals from its anchor (see ``_anchor``) to now."""
-        return self._anchor(since_s).astype(np.float64)
-
-
 def check_frame(frame: object) -> GrayImage:
     """A camera frame as a contiguous uint8 gray image.
 
@@ -244,54 +163,6 @@ def check_frame(frame: object) -> GrayImage:
     elif channels == 4:
         image = cv2.cvtColor(image, cv2.COLOR_BGRA2GRAY)
     return np.ascontiguousarray(image.reshape(image.shape[0], image.shape[1]), dtype=np.uint8)
-
-
-def _span_velocity(
-    moved_px: npt.NDArray[np.float64],
-    elapsed_s: npt.NDArray[np.float64],
-    points_px: npt.NDArray[np.float64],
-    *,
-    dt_s: float,
-    centre_px: tuple[float, float],
-) -> npt.NDArray[np.float64]:
-    """Each track's velocity over its span, scaled to read the tau a one-frame flow would.
-
-    A span's mean velocity lags: for a feature whose time-to-transit is tau at this frame, an
-    approach at constant speed moves it by ``c / tau - c / (tau + e)`` over a span of ``e``
-    seconds (p = c / tau), so ``|p| / |mean velocity| = tau + e`` exactly, where one frame's
-    displacement gives ``tau + dt`` (:class:`FeaturePosition` CURRENT). Scaling the velocity by
-    ``r / (r - (e - dt))``, ``r = |p| / |mean velocity|``, removes the extra ``e - dt``
-    (+0.083 s at 0.1 s and 60 Hz), so a span changes the noise, not the taus. Below
-    ``r = e`` (a tau under one frame by that model: noise, or a change within the span) the
-    factor stays at its value there, ``e / dt``, which keeps the map from r to the tau read
-    continuous and increasing. p is taken from the image centre: the factor depends on r
-    only through ``(e - dt) / r``, so the principal point's offset hardly matters. A track
-    whose span is one frame (``e = dt``; every track on clean images) is left as it is.
-
-    Args:
-        moved_px: Shape (N, 2), displacement over each span, pixels.
-        elapsed_s: Shape (N,), each span's seconds, >= dt_s.
-        points_px: Shape (N, 2), positions in the current frame, pixels.
-        dt_s: This frame's interval, seconds, > 0.
-        centre_px: (cx, cy), the image centre, pixels.
-
-    Returns:
-        Shape (N, 2), velocities, px/s.
-    """
-    velocity = moved_px / elapsed_s[:, None]
-    spanned = elapsed_s > dt_s
-    if not spanned.any():
-        return velocity
-    speed = np.hypot(velocity[spanned, 0], velocity[spanned, 1])
-    radius = np.hypot(points_px[spanned, 0] - centre_px[0], points_px[spanned, 1] - centre_px[1])
-    elapsed = elapsed_s[spanned]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        r_s = radius / speed
-        factor = r_s / np.maximum(r_s - (elapsed - dt_s), r_s * dt_s / elapsed)
-    # Still tracks (zero flow) and features at the centre (r = 0) keep their velocity.
-    factor = np.where(np.isfinite(factor) & (factor > 0.0), factor, 1.0)
-    velocity[spanned] *= factor[:, None]
-    return velocity
 
 
 class FeatureTracker:
@@ -333,7 +204,7 @@ class FeatureTracker:
         self._prev_pts: Points = np.empty((0, 2), dtype=np.float32)
         self._prev_stamp_s = 0.0
         self._prev_mean_gray = 0.0
-        self._history = _TrackHistory.empty()
+        self._history = TrackHistory.empty()
         self._noise_std = 0.0
         n_strips = len(self._config.max_features)
         # Per strip: tracks left by its last top-up, and frames since (TRACKED re-detection);
@@ -366,7 +237,7 @@ class FeatureTracker:
         self._prev_gray = None
         self._prev_pts = np.empty((0, 2), dtype=np.float32)
         self._prev_stamp_s = 0.0
-        self._history = _TrackHistory.empty()
+        self._history = TrackHistory.empty()
         self._held[:] = 0
         self._since[:] = self._config.redetect_interval_frames
 
@@ -425,7 +296,7 @@ class FeatureTracker:
         self._prev_stamp_s = stamp_s
         self._prev_mean_gray = frame_mean_gray(gray)
         self._prev_pts = self._detect_strips(gray, np.zeros((0, 2), dtype=np.float32))
-        self._history = _TrackHistory.empty().advanced(
+        self._history = TrackHistory.empty().advanced(
             np.zeros(0, dtype=bool), self._prev_pts, stamp_s, span_s=self._span_s
         )
 
@@ -464,14 +335,14 @@ class FeatureTracker:
         if eig is not None and self._noise_std > 0.0 and ok.any():
             significance = self._config.flow_significance
             spread_px = self._flow_sigma_px(eig) * np.sqrt(frames)
-            still = ok & ~self._significant(p0, moved_px, spread_px, significance, ok=ok,
+            still = ok & ~significant_flow(p0, moved_px, spread_px, significance, ok=ok,
                                             shape=gray.shape)  # fmt: skip
             self._stats["still"] += int(np.count_nonzero(still))
         self._measure(gray)
         self._prev_mean_gray = mean
         height, width = gray.shape
         p1_ok = p1[ok].astype(np.float64)
-        velocity = _span_velocity(
+        velocity = span_velocity(
             moved_px[ok],
             elapsed_s[ok],
             p1_ok,
@@ -610,7 +481,7 @@ class FeatureTracker:
     ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         """Each track's displacement over its span (``flow_span_s``), the span's seconds, frames.
 
-        The span of a track reaches back ``flow_span_s`` (at most ``_SPAN_FRAMES_MAX``
+        The span of a track reaches back ``flow_span_s`` (at most ``SPAN_FRAMES_MAX``
         frames), to where the track was found, or to the last change of the view's motion,
         whichever is latest. The change is tested here: the median over tracks of this
         frame's displacement less the mean displacement per frame of the span that ended at
@@ -645,53 +516,6 @@ class FeatureTracker:
         back, back_s = history.back(stamp_s - span_s)
         frames = history.frames_back(stamp_s - span_s)
         return moved + back, dt_s + back_s, frames + 1.0
-
-    def _significant(  # the track arrays of one frame
-        self,
-        p0: Points,
-        moved_px: npt.NDArray[np.float64],
-        spread_px: npt.NDArray[np.float64],
-        significance: float,
-        *,
-        ok: npt.NDArray[np.bool_],
-        shape: tuple[int, ...],
-    ) -> npt.NDArray[np.bool_]:
-        """Which features' flow stands out of LK's noise (``flow_significance``).
-
-        LK's error per axis at a window of noise sigma_n is NOISE_FLOW_STD x sigma_n /
-        sqrt(lambda), with lambda the window's minimum eigenvalue less what the noise itself
-        adds to it (:mod:`taunav.perception.noise`); a still feature's displacement over that
-        is Rayleigh-distributed (median 1.18). Over a span of k frames (``flow_span_s``) the
-        error is taken as sqrt(k) times that (``spread_px``): a random walk, the most the
-        frame-to-frame errors can add up to.
-
-        The decision is made per cell, not per feature: keeping only the
-        features whose own displacement passes would keep those the noise lengthened, and
-        bias the taus of a slowly moving part of the view low, which is the very error to
-        avoid. A cell keeps all its features when the median ratio displacement / sigma
-        reaches ``significance`` x 2 / 3 (2 at the default 3: pure noise gets there in
-        fewer than 1 % of cells of 10 features), and drops them all otherwise; a cell with
-        fewer than ``_MIN_CELL_FEATURES`` features takes the median of its whole ring, and a
-        ring that sparse decides per feature at ``significance`` x ``_SPARSE_CELL_FACTOR`` (a
-        still feature passes 4 sigma in 0.03 % of frames). The cells are sectors of rings
-        round the image centre (:func:`significance_cells`).
-        """
-        ratio = np.hypot(moved_px[:, 0], moved_px[:, 1]) / spread_px
-        keep = np.zeros(ratio.shape, dtype=bool)
-        height, width = shape[:2]
-        index = np.flatnonzero(ok)
-        cell = significance_cells(p0, width_px=width, height_px=height)[index]
-        # A sparse sector is judged with the rest of its ring (same radius, so alike flow at
-        # alike depth); a sparse ring's features one by one.
-        ring = np.where(cell == 0, 0, (cell - 1) // _CELL_SECTORS + 1)
-        cell_median, cell_count = _group_medians(cell, ratio[index])
-        ring_median, ring_count = _group_medians(ring, ratio[index])
-        median = np.where(cell_count >= _MIN_CELL_FEATURES, cell_median, ring_median)
-        whole = (cell_count >= _MIN_CELL_FEATURES) | (ring_count >= _MIN_CELL_FEATURES)
-        passes = median >= significance * 2.0 / 3.0
-        alone = ratio[index] >= significance * _SPARSE_CELL_FACTOR
-        keep[index] = np.where(whole, passes, alone)
-        return np.asarray(keep)
 
     def _detect_strips(self, gray: GrayImage, tracks: Points | None) -> Points:
         """Features for the next frame: all strips afresh (tracks None) or topped up."""
@@ -817,46 +641,3 @@ class FeatureTracker:
         points = np.asarray(cv2.KeyPoint.convert(keypoints), dtype=np.float32).reshape(-1, 2)
         score = np.fromiter((k.response for k in keypoints), dtype=np.float64, count=len(keypoints))
         return points, score
-
-
-def _group_medians(
-    keys: npt.NDArray[np.intp], values: npt.NDArray[np.float64]
-) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.intp]]:
-    """Per element, the median of ``values`` over the elements of its key, and their count."""
-    if keys.size == 0:
-        return np.zeros(0), np.zeros(0, dtype=np.intp)
-    order = np.lexsort((values, keys))
-    sorted_keys, sorted_values = keys[order], values[order]
-    starts = np.flatnonzero(np.r_[True, sorted_keys[1:] != sorted_keys[:-1]])
-    counts = np.diff(np.r_[starts, sorted_keys.size])
-    medians = 0.5 * (
-        sorted_values[starts + (counts - 1) // 2] + sorted_values[starts + counts // 2]
-    )
-    group = np.repeat(np.arange(starts.size), counts)
-    median_out = np.empty(keys.size)
-    count_out = np.empty(keys.size, dtype=np.intp)
-    median_out[order] = medians[group]
-    count_out[order] = counts[group]
-    return median_out, count_out
-
-
-def significance_cells(points_px: Points, *, width_px: int, height_px: int) -> npt.NDArray[np.intp]:
-    """The cell of each point for ``flow_significance``: a ring round the centre and a sector.
-
-    Args:
-        points_px: (N, 2) positions, OpenCV pixels.
-        width_px: Image width.
-        height_px: Image height.
-
-    Returns:
-        (N,) cell index: 0 for the innermost ring (radius below ``_CELL_RINGS[0]`` x half the
-        width from ``((W - 1) / 2, (H - 1) / 2)``), then ``1 + (ring - 1) x _CELL_SECTORS +
-        sector``, sectors counted from the +x axis in steps of 360 / ``_CELL_SECTORS`` degrees.
-    """
-    dx = points_px[:, 0].astype(np.float64) - (width_px - 1) / 2.0
-    dy = points_px[:, 1].astype(np.float64) - (height_px - 1) / 2.0
-    edges = np.asarray(_CELL_RINGS) * (width_px / 2.0)
-    ring = np.searchsorted(edges, np.hypot(dx, dy), side="right")
-    turns = (np.arctan2(dy, dx) / (2.0 * np.pi)) % 1.0
-    sector = np.minimum((turns * _CELL_SECTORS).astype(np.intp), _CELL_SECTORS - 1)
-    return np.where(ring == 0, 0, 1 + (ring - 1) * _CELL_SECTORS + sector).astype(np.intp)
