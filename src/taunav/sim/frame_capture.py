@@ -10,7 +10,8 @@ image for dropped and frozen frames. `render_options` gives a `Renderer` the sen
 from __future__ import annotations
 
 import dataclasses
-from typing import TYPE_CHECKING, Any, Protocol
+import inspect
+from typing import TYPE_CHECKING, Any, Protocol, cast
 
 import numpy as np
 import numpy.typing as npt
@@ -33,7 +34,14 @@ if TYPE_CHECKING:
     from taunav.sim.ground_truth import GroundTruth
     from taunav.sim.world import Pose2D
 
-__all__ = ["FrameCapture", "FrameRenderer", "UInt8Image", "render_options"]
+__all__ = [
+    "FrameCapture",
+    "FrameRenderer",
+    "TimedFrameRenderer",
+    "UInt8Image",
+    "render_options",
+    "takes_time",
+]
 
 UInt8Image = npt.NDArray[np.uint8]
 
@@ -51,6 +59,30 @@ class FrameRenderer(Protocol):
     def ground_truth(self, pose: Pose2D) -> GroundTruth:
         """Depth, surface ids and world points of the frame at `pose`."""
         ...
+
+
+class TimedFrameRenderer(Protocol):
+    """A renderer of a world with movers: frames and ground truth at a time (`Renderer` is one)."""
+
+    def render(self, pose: Pose2D, *, t_s: float | None = ...) -> UInt8Image:
+        """Camera frame at `pose` with the movers where they are at `t_s`."""
+        ...
+
+    def ground_truth(self, pose: Pose2D, *, t_s: float | None = ...) -> GroundTruth:
+        """Depth, surface ids and world points of the frame at `pose` and `t_s`."""
+        ...
+
+
+def takes_time(renderer: object) -> bool:
+    """Whether a renderer's `render` and `ground_truth` take the keyword ``t_s``."""
+    for name in ("render", "ground_truth"):
+        try:
+            parameters = inspect.signature(getattr(renderer, name)).parameters
+        except (AttributeError, TypeError, ValueError):
+            return False
+        if "t_s" not in parameters:
+            return False
+    return True
 
 
 def render_options(sensor: SensorConfig | SensorEffects | None, **options: Any) -> RenderOptions:
@@ -86,6 +118,8 @@ class FrameCapture:
         sensor: The resolved sensor effects (faults included).
         camera: The camera (the sensor's noise is per pixel of its image).
         robot: The robot (its velocity limits give the arc the exposure blurs along).
+        timed: Whether the world has movers: the renderer is then a `TimedFrameRenderer`
+            and each render is at its time (the frame's stamp, earlier along the exposure).
     """
 
     def __init__(
@@ -95,8 +129,10 @@ class FrameCapture:
         sensor: SensorEffects,
         camera: CameraConfig,
         robot: RobotConfig,
+        timed: bool = False,
     ) -> None:
         self._renderer = renderer
+        self._timed = timed
         self._sensor = sensor
         self._robot = robot
         self._stage = Sensor(sensor, camera)
@@ -148,7 +184,7 @@ class FrameCapture:
         """The frame at `state`, stamped `stamp_s`: (a copy of the image, whether dropped)."""
         faults = self._faults = self._active_faults(stamp_s)
         if not faults.any and (not self._sensor.enabled or self._rng is None):
-            frame = self._render(state.pose)
+            frame = self._render(state.pose, stamp_s)
         else:
             effects = FrameEffects()
             if self._sensor.enabled and self._rng is not None:
@@ -168,17 +204,14 @@ class FrameCapture:
                 # last applied velocity backwards (exact within the last physics step).
                 velocity = body_velocity(state.command, config=self._robot)
                 count = self._sensor.blur_samples
+                back_s = [-self._sensor.exposure_s * i / (count - 1) for i in range(count)]
                 renders = [
-                    self._render(
-                        advance_pose(
-                            state.pose, velocity, -self._sensor.exposure_s * i / (count - 1)
-                        )
-                    )
-                    for i in range(count)
+                    self._render(advance_pose(state.pose, velocity, dt_s), stamp_s + dt_s)
+                    for dt_s in back_s
                 ]
                 exposure: npt.NDArray[np.floating[Any]] | UInt8Image = average_exposure(renders)
             else:
-                exposure = self._render(state.pose)
+                exposure = self._render(state.pose, stamp_s)
             if faults.changes_light:
                 exposure = faults.expose(exposure)
                 effects = dataclasses.replace(effects, gain=effects.gain * faults.gain)
@@ -192,5 +225,9 @@ class FrameCapture:
             return NO_FAULTS
         return active_faults(self._sensor.faults, stamp_s)
 
-    def _render(self, pose: Pose2D) -> UInt8Image:
-        return _check_image(self._renderer.render(pose), what="renderer.render")
+    def _render(self, pose: Pose2D, t_s: float) -> UInt8Image:
+        if self._timed:
+            image = cast("TimedFrameRenderer", self._renderer).render(pose, t_s=t_s)
+        else:
+            image = self._renderer.render(pose)
+        return _check_image(image, what="renderer.render")

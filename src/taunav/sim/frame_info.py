@@ -7,13 +7,13 @@ Every `reset` and `step` returns one: the robot's pose and velocity, the times, 
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 from taunav.sim.robot import RobotConfig, RobotState, body_velocity
 
 if TYPE_CHECKING:
     from taunav.sim.faults import ActiveFaults
-    from taunav.sim.frame_capture import FrameRenderer
+    from taunav.sim.frame_capture import FrameRenderer, TimedFrameRenderer
     from taunav.sim.ground_truth import GroundTruth
     from taunav.sim.world import Pose2D
     from taunav.types import Command
@@ -28,9 +28,10 @@ class GroundTruthAccessor:
     someone asks for depth or geometric tau.
     """
 
-    def __init__(self, renderer: FrameRenderer, pose: Pose2D) -> None:
+    def __init__(self, renderer: FrameRenderer, pose: Pose2D, *, t_s: float | None = None) -> None:
         self._renderer = renderer
         self._pose = pose
+        self._t_s = t_s  # a world with movers: the frame's time
         self._value: GroundTruth | None = None
 
     @property
@@ -41,7 +42,11 @@ class GroundTruthAccessor:
     def __call__(self) -> GroundTruth:
         """The ground truth (rendered on the first call, then cached)."""
         if self._value is None:
-            self._value = self._renderer.ground_truth(self._pose)
+            if self._t_s is None:
+                self._value = self._renderer.ground_truth(self._pose)
+            else:
+                timed = cast("TimedFrameRenderer", self._renderer)
+                self._value = timed.ground_truth(self._pose, t_s=self._t_s)
         return self._value
 
 
@@ -62,6 +67,7 @@ def frame_info(
     physics_steps: int,
     faults: ActiveFaults,
     gyro: tuple[float, float],
+    timed: bool = False,
 ) -> dict[str, Any]:
     """The info dict of one frame (its keys: the `NavEnv` class docstring).
 
@@ -81,6 +87,7 @@ def frame_info(
         physics_steps: Physics steps taken this frame.
         faults: Camera faults active at the frame.
         gyro: (true, measured) mean yaw rate over the frame period.
+        timed: Whether the world has movers (the ground truth is then at `stamp_s`).
     """
     velocity = body_velocity(state.command, config=robot)
     pose = state.pose
@@ -102,7 +109,7 @@ def frame_info(
         "lateral_speed_mps": velocity.lateral_mps,
         "command": command,
         "physics_steps": physics_steps,
-        "ground_truth": GroundTruthAccessor(renderer, pose),
+        "ground_truth": GroundTruthAccessor(renderer, pose, t_s=stamp_s if timed else None),
         "sensor_faults": tuple(kind.value for kind in faults.kinds),
         "true_yaw_rate_radps": gyro[0],
         "gyro_yaw_rate_radps": gyro[1],

@@ -21,6 +21,7 @@ from typing import Final
 import numpy as np
 
 from taunav.errors import WorldError
+from taunav.sim.movers import Mover, MoverKind, mover_pose
 from taunav.sim.world import Pose2D, World, world_circles, world_segments
 from taunav.types import FloatArray
 
@@ -31,6 +32,7 @@ __all__ = [
     "footprint_collides",
     "footprint_corners",
     "min_clearance_m",
+    "mover_obstacles",
     "obstacles_from_world",
 ]
 
@@ -105,6 +107,26 @@ def obstacles_from_world(world: World) -> Obstacles:
         dtype=np.float64,
     ).reshape(-1, 5)
     return Obstacles(segments_m=segments, circles_m=circles, boxes_m=boxes)
+
+
+def mover_obstacles(movers: tuple[Mover, ...], t_s: float) -> Obstacles:
+    """The surfaces of moving objects at time `t_s`: box sides and rectangles, pillar circles."""
+    segments, circles, boxes = [], [], []
+    for mover in movers:
+        pose = mover_pose(mover, t_s)
+        if mover.kind is MoverKind.PILLAR:
+            circles.append((pose.x_m, pose.y_m, float(mover.radius_m or 0.0)))
+            continue
+        size = mover.size_m or (0.0, 0.0)
+        half_l, half_w = size[0] / 2.0, size[1] / 2.0
+        boxes.append((pose.x_m, pose.y_m, half_l, half_w, pose.theta_rad))
+        corners = footprint_corners(pose, length_m=size[0], width_m=size[1])
+        segments += [(*corners[i], *corners[(i + 1) % 4]) for i in range(4)]
+    return Obstacles(
+        segments_m=np.array(segments, dtype=np.float64).reshape(-1, 4),
+        circles_m=np.array(circles, dtype=np.float64).reshape(-1, 3),
+        boxes_m=np.array(boxes, dtype=np.float64).reshape(-1, 5),
+    )
 
 
 def footprint_corners(pose: Pose2D, *, length_m: float, width_m: float) -> FloatArray:

@@ -67,6 +67,7 @@ class SurfaceKind(Enum):
     WALL = "wall"
     BOX = "box"
     PILLAR = "pillar"
+    MOVER = "mover"
     FLOOR = "floor"
     CEILING = "ceiling"
     SKY = "sky"

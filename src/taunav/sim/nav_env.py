@@ -17,14 +17,22 @@ import numpy as np
 
 from taunav.errors import ConfigError, InputError, WorldError
 from taunav.sim.camera import CameraConfig
-from taunav.sim.frame_capture import FrameCapture, FrameRenderer, UInt8Image, render_options
+from taunav.sim.frame_capture import (
+    FrameCapture,
+    FrameRenderer,
+    UInt8Image,
+    render_options,
+    takes_time,
+)
 from taunav.sim.frame_info import frame_info
 from taunav.sim.geometry import (
     CONTACT_TOLERANCE_M,
     Obstacles,
     footprint_clearance_m,
+    mover_obstacles,
     obstacles_from_world,
 )
+from taunav.sim.movers import Mover, mover_max_shift_m
 from taunav.sim.renderer import Renderer
 from taunav.sim.robot import RobotConfig, RobotState, step_robot, wrap_angle_rad
 from taunav.sim.sensor import Gyro, SensorConfig, SensorEffects, resolve_sensor
@@ -42,6 +50,18 @@ DEFAULT_SEED = 0
 #: Allowance for rounding in the clearance bound of `NavEnv.step` (clearances are exact to
 #: ~1e-14 m in worlds of a few hundred metres).
 _BOUND_SLACK_M = 1e-9
+
+
+def _check_movers(world: World, renderer: FrameRenderer) -> tuple[Mover, ...]:
+    """The world's movers, once the renderer is known to draw them at a time."""
+    if world.movers and not takes_time(renderer):
+        msg = (
+            f"renderer: world {world.name!r} has movers; expected a renderer whose render "
+            f"and ground_truth take t_s (taunav.sim.renderer.Renderer), got "
+            f"{type(renderer).__name__}"
+        )
+        raise ConfigError(msg)
+    return world.movers
 
 
 class NavEnv:
@@ -164,11 +184,21 @@ class NavEnv:
             if renderer is None
             else renderer
         )
+        self._movers = _check_movers(world, self._renderer)
         self._capture = FrameCapture(
-            self._renderer, sensor=self._sensor, camera=self._camera, robot=self._robot
+            self._renderer,
+            sensor=self._sensor,
+            camera=self._camera,
+            robot=self._robot,
+            timed=bool(self._movers),
         )
         self._gyro = Gyro(self._sensor)
         self._obstacles = obstacles_from_world(world)
+        # Farthest any point of a mover can move in one physics step (0 without movers): the
+        # sub-step bound must allow for an object closing the gap on its own.
+        self._mover_shift_m = max(
+            (mover_max_shift_m(mover, self.physics_dt_s) for mover in self._movers), default=0.0
+        )
 
         self._state: RobotState | None = None
         self._frame_index = 0
@@ -259,11 +289,20 @@ class NavEnv:
         """Whether the episode has ended (terminated or truncated)."""
         return self._collided or self._goal_reached or self._truncated
 
-    def clearance_m(self, pose: Pose2D) -> float:
-        """Footprint clearance at any pose in this world (metres, 0 on contact)."""
-        return footprint_clearance_m(
-            self._obstacles, pose, length_m=self._robot.length_m, width_m=self._robot.width_m
-        )
+    def clearance_m(self, pose: Pose2D, *, t_s: float | None = None) -> float:
+        """Footprint clearance at any pose in this world (metres, 0 on contact).
+
+        Args:
+            pose: The footprint's pose.
+            t_s: Time the movers are at; None = the latest frame's (`stamp_s`). A world
+                without movers has the same clearance at every time.
+        """
+        size = {"length_m": self._robot.length_m, "width_m": self._robot.width_m}
+        clearance = footprint_clearance_m(self._obstacles, pose, **size)
+        if not self._movers:
+            return clearance
+        moving = mover_obstacles(self._movers, self.stamp_s if t_s is None else t_s)
+        return min(clearance, footprint_clearance_m(moving, pose, **size))
 
     def render(self) -> UInt8Image:
         """The frame returned by the latest reset or step (a copy).
@@ -313,7 +352,7 @@ class NavEnv:
         rng = np.random.default_rng(seed)
         start = random_start(self._world, rng)
         pose = Pose2D(start.x_m, start.y_m, wrap_angle_rad(start.theta_rad))
-        clearance = self.clearance_m(pose)
+        clearance = self.clearance_m(pose, t_s=0.0)
         if clearance <= CONTACT_TOLERANCE_M:
             where = f" ({self._world.source})" if self._world.source else ""
             msg = (
@@ -399,10 +438,13 @@ class NavEnv:
                 # footprint is rigid, so the most a corner does): a step that provably cannot
                 # touch nor lower the minimum needs no exact test. Its true clearance, being
                 # above that minimum, would change nothing that the episode reports.
-                floor_m -= self._max_shift_m(before, state.pose) + _BOUND_SLACK_M
+                # Movers: each surface's distance changes by at most the robot's shift plus
+                # that surface's own, so the nearest by at most the robot's plus the largest.
+                shift_m = self._max_shift_m(before, state.pose) + self._mover_shift_m
+                floor_m -= shift_m + _BOUND_SLACK_M
                 if floor_m > CONTACT_TOLERANCE_M and floor_m >= self._episode_min_clearance_m:
                     continue
-            clearance = self.clearance_m(state.pose)
+            clearance = self.clearance_m(state.pose, t_s=self._substep_time_s(index))
             floor_m = clearance
             self._episode_min_clearance_m = min(self._episode_min_clearance_m, clearance)
             self._collided = clearance <= CONTACT_TOLERANCE_M
@@ -437,6 +479,10 @@ class NavEnv:
         shift = math.hypot(after.x_m - before.x_m, after.y_m - before.y_m)
         return shift + turn * self._reach_m
 
+    def _substep_time_s(self, index: int) -> float:
+        """Time at the end of physics step `index` of the frame being stepped."""
+        return (self._frame_index * self._substeps + index + 1) * self.physics_dt_s
+
     def _in_goal(self, pose: Pose2D) -> bool:
         goal = self._world.goal
         if goal is None:
@@ -468,4 +514,5 @@ class NavEnv:
             physics_steps=physics_steps,
             faults=self._capture.faults,
             gyro=self._gyro.latest,
+            timed=bool(self._movers),
         )

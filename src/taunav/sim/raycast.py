@@ -15,20 +15,26 @@ renderer draws and its ground truth reads.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
-from typing import Final
+from typing import TYPE_CHECKING, Final
 
 import numpy as np
 import numpy.typing as npt
 
+from taunav.sim.movers import Mover, MoverKind, mover_pose
 from taunav.sim.world import Texture, World, box_corners
+
+if TYPE_CHECKING:
+    from taunav.types import Pose2D
 
 __all__ = [
     "MIN_DEPTH_M",
     "Layer",
     "Pairing",
     "Scene",
+    "SceneMover",
     "SurfaceLayout",
     "circle_hits",
     "compile_scene",
@@ -300,6 +306,15 @@ def u_footprint_m(
 
 
 @dataclass(frozen=True)
+class SceneMover:
+    """Where a mover's candidates are in a :class:`Scene` and its shape in its own frame."""
+
+    mover: Mover
+    outline: FloatArray | None  # box: closed outline (5, 2) in its frame; pillar: None
+    first: int  # box: its first segment; pillar: its circle's index
+
+
+@dataclass(frozen=True)
 class Scene:
     """Vertical surfaces of a world as flat arrays: K candidates = S segments, then P circles."""
 
@@ -314,6 +329,34 @@ class Scene:
     height_m: FloatArray  # (K,) top of the surface
     visible_height_m: FloatArray  # (K,) top, cut at the ceiling
     ceiling_m: float  # inf without a ceiling
+    movers: tuple[SceneMover, ...] = ()  # candidates that move (placed at t = 0)
+
+    def at(self, t_s: float) -> Scene:
+        """The scene with every mover at its pose at `t_s` (this scene without movers).
+
+        Only the moving candidates' geometry changes: a box's sides keep their u (the texture
+        is attached to the object) and its outline turns with its yaw; a pillar translates.
+        """
+        if not self.movers:
+            return self
+        p0, edge = self.seg_p0.copy(), self.seg_edge.copy()
+        unit, normal = self.seg_unit.copy(), self.seg_normal.copy()
+        centre = self.circ_centre.copy()
+        for part in self.movers:
+            pose = mover_pose(part.mover, t_s)
+            if part.outline is None:
+                centre[part.first] = (pose.x_m, pose.y_m)
+                continue
+            points = _placed(part.outline, pose)
+            rows = slice(part.first, part.first + len(points) - 1)
+            p0[rows] = points[:-1]
+            edge[rows] = np.diff(points, axis=0)
+            length = np.hypot(edge[rows, 0], edge[rows, 1])
+            unit[rows] = edge[rows] / length[:, None]
+            normal[rows] = np.stack([-unit[rows, 1], unit[rows, 0]], axis=1)
+        return dataclasses.replace(
+            self, seg_p0=p0, seg_edge=edge, seg_unit=unit, seg_normal=normal, circ_centre=centre
+        )
 
     @property
     def n_segments(self) -> int:
@@ -426,38 +469,82 @@ class SurfaceLayout:
     closed: bool
 
 
+def _mover_outline(mover: Mover) -> FloatArray:
+    """A box mover's outline in its own frame (x along its path), closed: shape (5, 2)."""
+    size = mover.size_m or (0.0, 0.0)
+    half_x, half_y = size[0] / 2.0, size[1] / 2.0
+    local = [[-half_x, -half_y], [half_x, -half_y], [half_x, half_y], [-half_x, half_y]]
+    return np.array([*local, local[0]], dtype=np.float64)
+
+
+def _placed(outline: FloatArray, pose: Pose2D) -> FloatArray:
+    """An outline in its object's frame put at `pose` (rotated by its yaw, then moved)."""
+    c, s = math.cos(pose.theta_rad), math.sin(pose.theta_rad)
+    rotation = np.array([[c, -s], [s, c]])
+    return np.asarray(outline @ rotation.T + np.array([pose.x_m, pose.y_m]), dtype=np.float64)
+
+
 def compile_scene(world: World) -> tuple[Scene, list[SurfaceLayout], tuple[str, ...]]:
-    """Flatten a world's vertical surfaces (ids: walls, then boxes, then pillars)."""
+    """Flatten a world's vertical surfaces (ids: walls, then boxes, then pillars, then movers).
+
+    Candidates are the segments (walls, boxes, box movers) then the circles (pillars, pillar
+    movers); movers are placed at their pose at t = 0 (:meth:`Scene.at` moves them).
+    """
     p0: list[FloatArray] = []
     p1: list[FloatArray] = []
     u0: list[FloatArray] = []
     seg_owner: list[int] = []
-    layouts: list[SurfaceLayout] = []
-    names: list[str] = []
+    n_static = len(world.walls) + len(world.boxes) + len(world.pillars)
+    layouts: list[SurfaceLayout | None] = [None] * (n_static + len(world.movers))
+    names: list[str] = [""] * len(layouts)
     # Each wall is its polyline; each box its rectangle, closed back to its first corner.
     outlines = [
-        (f"walls[{i}]", np.asarray(wall.points), wall.texture, wall.height_m, wall.closed)
+        (i, f"walls[{i}]", np.asarray(wall.points), wall.texture, wall.height_m, wall.closed)
         for i, wall in enumerate(world.walls)
     ] + [
-        (f"boxes[{i}]", np.vstack([corners, corners[:1]]), box.texture, box.height_m, True)
+        (len(world.walls) + i, f"boxes[{i}]", np.vstack([corners, corners[:1]]), box.texture,
+         box.height_m, True)
         for i, box in enumerate(world.boxes)
         for corners in (box_corners(box),)
-    ]
-    for name, points, texture, height_m, closed in outlines:
+    ]  # fmt: skip
+    box_movers = [(i, m) for i, m in enumerate(world.movers) if m.kind is MoverKind.BOX]
+    pillar_movers = [(i, m) for i, m in enumerate(world.movers) if m.kind is MoverKind.PILLAR]
+    moving: list[SceneMover] = []
+    for index, mover in box_movers:
+        outline = _mover_outline(mover)
+        moving.append(
+            SceneMover(mover, outline=outline, first=sum(len(o[2]) - 1 for o in outlines))
+        )
+        height = float(mover.height_m or 0.0)
+        points = _placed(outline, mover_pose(mover, 0.0))
+        outlines.append((n_static + index, f"movers[{index}]", points, mover.texture, height, True))
+    for owner, name, points, texture, height_m, closed in outlines:
         lengths = np.hypot(*np.diff(points, axis=0).T)
         p0.append(points[:-1])
         p1.append(points[1:])
         u0.append(np.concatenate([[0.0], np.cumsum(lengths)[:-1]]))
-        seg_owner += [len(names)] * len(lengths)
-        layouts.append(SurfaceLayout(texture, float(lengths.sum()), height_m, closed))
-        names.append(name)
+        seg_owner += [owner] * len(lengths)
+        layouts[owner] = SurfaceLayout(texture, float(lengths.sum()), height_m, closed)
+        names[owner] = name
+    pillars = [
+        (len(world.walls) + len(world.boxes) + i, f"pillars[{i}]", p.center, p.radius_m,
+         p.texture, p.height_m)
+        for i, p in enumerate(world.pillars)
+    ]  # fmt: skip
+    for index, mover in pillar_movers:
+        moving.append(SceneMover(mover, outline=None, first=len(pillars)))
+        pose = mover_pose(mover, 0.0)
+        radius, height = float(mover.radius_m or 0.0), float(mover.height_m or 0.0)
+        pillars.append((n_static + index, f"movers[{index}]", (pose.x_m, pose.y_m), radius,
+                        mover.texture, height))  # fmt: skip
     circ_owner: list[int] = []
-    for index, pillar in enumerate(world.pillars):
-        circ_owner.append(len(names))
-        circumference = 2.0 * math.pi * pillar.radius_m
-        layouts.append(SurfaceLayout(pillar.texture, circumference, pillar.height_m, closed=True))
-        names.append(f"pillars[{index}]")
-    heights = np.array([layout.height_m for layout in layouts], dtype=np.float64)
+    for owner, name, _, radius_m, texture, height_m in pillars:
+        circ_owner.append(owner)
+        circumference = 2.0 * math.pi * radius_m
+        layouts[owner] = SurfaceLayout(texture, circumference, height_m, closed=True)
+        names[owner] = name
+    laid = [layout for layout in layouts if layout is not None]
+    heights = np.array([layout.height_m for layout in laid], dtype=np.float64)
     seg_p0 = np.vstack(p0) if p0 else np.zeros((0, 2))
     seg_edge = (np.vstack(p1) if p1 else np.zeros((0, 2))) - seg_p0
     seg_len = np.hypot(seg_edge[:, 0], seg_edge[:, 1])
@@ -470,14 +557,15 @@ def compile_scene(world: World) -> tuple[Scene, list[SurfaceLayout], tuple[str, 
         seg_unit=seg_unit,
         seg_normal=np.stack([-seg_unit[:, 1], seg_unit[:, 0]], axis=1),
         seg_u0=np.concatenate(u0) if u0 else np.zeros(0),
-        circ_centre=np.array([p.center for p in world.pillars], dtype=np.float64).reshape(-1, 2),
-        circ_radius=np.array([p.radius_m for p in world.pillars], dtype=np.float64),
+        circ_centre=np.array([p[2] for p in pillars], dtype=np.float64).reshape(-1, 2),
+        circ_radius=np.array([p[3] for p in pillars], dtype=np.float64),
         surface_id=owners,
         height_m=heights[owners],
         visible_height_m=np.minimum(heights[owners], ceiling_m),
         ceiling_m=ceiling_m,
+        movers=tuple(moving),
     )
-    return scene, layouts, tuple(names)
+    return scene, laid, tuple(names)
 
 
 @dataclass(frozen=True)

@@ -26,6 +26,7 @@ frames are the same bit for bit as without them:
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Final
@@ -147,7 +148,7 @@ class Renderer:
     ray tables of floor and ceiling. :meth:`render` then costs one ray cast per column and a
     few ``cv2.remap`` calls; :meth:`ground_truth` is separate so rendering alone stays fast.
 
-    Surface ids: walls 0..W-1 in file order, then boxes, then pillars; :data:`FLOOR_ID`,
+    Surface ids: walls 0..W-1 in file order, then boxes, pillars and movers; :data:`FLOOR_ID`,
     :data:`CEILING_ID` and :data:`SKY_ID` are negative. Known limits of the 2.5D model: the
     top faces of surfaces lower than the camera are not drawn, and only the nearest surface's
     vertical silhouettes are anti-aliased (a far wall's end seen above a box is not).
@@ -160,6 +161,9 @@ class Renderer:
         camera: The camera.
         options: Renderer settings.
     """
+
+    #: Time the scene's movers are at (views from at() have their own).
+    _t_s: float = 0.0
 
     def __init__(
         self, world: World, camera: CameraConfig, *, options: RenderOptions | None = None
@@ -576,12 +580,36 @@ class Renderer:
 
     # ------------------------------------------------------------------- public
 
-    def render(self, pose: Pose2D) -> UInt8Image:
-        """The camera frame at ``pose``.
+    @property
+    def t_s(self) -> float:
+        """Time the movers are at in this renderer (0 unless it is a view from :meth:`at`)."""
+        return self._t_s
+
+    def at(self, t_s: float | None) -> Renderer:
+        """This renderer with the world's movers at their poses at time `t_s` (seconds).
+
+        A view sharing everything (textures, tables, scratch arrays) but the moved geometry,
+        so a :class:`GroundTruth` it makes stays at `t_s` however the renderer is used later.
+        The renderer itself for a world without movers, `t_s` None or its own time.
+        """
+        if not self._scene.movers or t_s is None or t_s == self._t_s:
+            return self
+        view = copy.copy(self)
+        view._scene = self._scene.at(t_s)  # every mover placed anew
+        view._t_s = float(t_s)
+        return view
+
+    def render(self, pose: Pose2D, *, t_s: float | None = None) -> UInt8Image:
+        """The camera frame at ``pose``, with the world's movers where they are at ``t_s``.
+
+        ``t_s`` None: this renderer's time (:attr:`t_s`; a static world's frames have none).
 
         Returns:
             Shape (height_px, width_px), uint8 gray, a new array.
         """
+        return self.at(t_s)._render(pose)
+
+    def _render(self, pose: Pose2D) -> UInt8Image:
         out = self._background.copy()
         for plane in (self._floor, self._ceiling):
             if plane is not None and not plane.uniform:
@@ -604,18 +632,25 @@ class Renderer:
         )
         return frame
 
-    def ground_truth(self, pose: Pose2D) -> GroundTruth:
-        """Depth, surface ids and world points of the frame at ``pose`` (per-pixel maps lazy)."""
-        _, _, layers = self._layers(pose)
-        return GroundTruth(pose, self.camera, self, tuple(layers))
+    def ground_truth(self, pose: Pose2D, *, t_s: float | None = None) -> GroundTruth:
+        """Depth, surface ids and world points of the frame at ``pose`` and time ``t_s``.
 
-    def ray_hits(self, pose: Pose2D, x_px: npt.ArrayLike, y_px: npt.ArrayLike) -> RayHits:
+        Per-pixel maps are made lazily, still at ``t_s``.
+        """
+        view = self.at(t_s)
+        _, _, layers = view._layers(pose)
+        return GroundTruth(pose, self.camera, view, tuple(layers))
+
+    def ray_hits(
+        self, pose: Pose2D, x_px: npt.ArrayLike, y_px: npt.ArrayLike, *, t_s: float | None = None
+    ) -> RayHits:
         """Cast rays through arbitrary (sub)pixel positions, e.g. tracked features, exactly.
 
-        :func:`~taunav.sim.ground_truth.cast_rays` against this renderer's world and camera:
-        the same arguments after ``scene`` and ``camera``, the same result and errors.
+        :func:`~taunav.sim.ground_truth.cast_rays` against this renderer's world (its movers
+        at ``t_s``) and camera: the same arguments after ``scene`` and ``camera``, the same
+        result and errors.
         """
-        return cast_rays(self._scene, self.camera, pose, x_px, y_px)
+        return cast_rays(self.at(t_s)._scene, self.camera, pose, x_px, y_px)
 
     def surface_kind(self, surface_id: int) -> tuple[SurfaceKind, int]:
         """What a surface id refers to: (kind, index in the world's list; 0 for planes and sky).
@@ -634,11 +669,14 @@ class Renderer:
             msg = f"surface_id: expected -3..{len(self.surface_names) - 1}, got {surface_id}"
             raise InputError(msg)
         n_walls, n_boxes = len(self.world.walls), len(self.world.boxes)
+        n_pillars = len(self.world.pillars)
         if surface_id < n_walls:
             return SurfaceKind.WALL, surface_id
         if surface_id < n_walls + n_boxes:
             return SurfaceKind.BOX, surface_id - n_walls
-        return SurfaceKind.PILLAR, surface_id - n_walls - n_boxes
+        if surface_id < n_walls + n_boxes + n_pillars:
+            return SurfaceKind.PILLAR, surface_id - n_walls - n_boxes
+        return SurfaceKind.MOVER, surface_id - n_walls - n_boxes - n_pillars
 
 
 def _split_levels(

@@ -25,6 +25,9 @@ __all__ = [
     "START_CLEARANCE_M",
     "Box",
     "Goal",
+    "LoopMode",
+    "Mover",
+    "MoverKind",
     "Pillar",
     "StartNoise",
     "Surface",
@@ -45,6 +48,7 @@ _LENGTH_EPS_M: Final = 1e-6
 #: Largest coordinate or length a world may use: 1000 km. Geometry squares lengths (clearance,
 #: segment crossings), so a coordinate of 1e200 m overflowed to inf and then NaN.
 _MAX_EXTENT_M: Final = 1e6
+_MAX_PATH_POINTS: Final = 10_000
 
 
 class _FieldError(WorldError):
@@ -312,6 +316,132 @@ class Box:
         object.__setattr__(self, "height_m", height)
 
 
+class MoverKind(Enum):
+    """Shape of a mover."""
+
+    PILLAR = "pillar"
+    BOX = "box"
+
+
+class LoopMode(Enum):
+    """What a mover does at the end of its path."""
+
+    ONCE = "once"  # stays at the end
+    LOOP = "loop"  # on round the path closed back to path[0]
+    PINGPONG = "pingpong"  # back along the path, and so on
+
+
+def _check_path(value: object) -> tuple[tuple[float, float], ...]:
+    try:
+        array = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError, OverflowError):
+        array = np.empty(0)
+    if array.ndim != 2 or array.shape[1] != 2 or not 2 <= array.shape[0] <= _MAX_PATH_POINTS:
+        detail = f"expected a list of at least 2 points [x, y], got {value!r}"
+        raise _FieldError("Mover", "path", detail)
+    points = tuple(_check_point("Mover", "path", row) for row in array)
+    lengths = np.hypot(*np.diff(np.asarray(points), axis=0).T)
+    for index in np.flatnonzero(lengths <= _LENGTH_EPS_M):
+        detail = (
+            f"segment {index} from {list(points[index])} to {list(points[index + 1])} "
+            "has zero length; expected distinct consecutive points"
+        )
+        raise _FieldError("Mover", "path", detail)
+    return points
+
+
+@dataclass(frozen=True)
+class Mover:
+    """A pillar or box moving along a floor-plan polyline (see the module docstring).
+
+    Attributes:
+        kind: PILLAR (needs radius_m) or BOX (needs size_m: length along its path, width).
+        path: Floor-plan polyline, >= 2 points, metres.
+        speed_mps: Speed along the path, > 0.
+        texture: Its texture, attached to the object (it moves with it).
+        radius_m: PILLAR: radius, > 0.
+        size_m: BOX: (length along the path direction, width across it), both > 0.
+        height_m: Height; default 2.5 m (pillar) or 1.0 m (box), like the static ones.
+        start_delay_s: Waits at path[0] until then, >= 0.
+        loop: What it does at the path's end.
+    """
+
+    kind: MoverKind
+    path: tuple[tuple[float, float], ...]
+    speed_mps: float
+    texture: Texture
+    radius_m: float | None = None
+    size_m: tuple[float, float] | None = None
+    height_m: float | None = None
+    start_delay_s: float = 0.0
+    loop: LoopMode = LoopMode.ONCE
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.kind, MoverKind):
+            raise _FieldError("Mover", "kind", f"expected a MoverKind, got {self.kind!r}")
+        if not isinstance(self.loop, LoopMode):
+            raise _FieldError("Mover", "loop", f"expected a LoopMode, got {self.loop!r}")
+        object.__setattr__(self, "path", _check_path(self.path))
+        speed = _check_number("Mover", "speed_mps", self.speed_mps, low=0.0, low_open=True)
+        object.__setattr__(self, "speed_mps", speed)
+        delay = _check_number("Mover", "start_delay_s", self.start_delay_s, low=0.0)
+        object.__setattr__(self, "start_delay_s", delay)
+        pillar = self.kind is MoverKind.PILLAR
+        needed, unused = ("radius_m", "size_m") if pillar else ("size_m", "radius_m")
+        if getattr(self, needed) is None:
+            raise _FieldError("Mover", needed, f"required for kind {self.kind.value!r}")
+        if getattr(self, unused) is not None:
+            detail = f"not used by kind {self.kind.value!r}, got {_got(getattr(self, unused))}"
+            raise _FieldError("Mover", unused, detail)
+        if pillar:
+            radius = _check_number("Mover", "radius_m", self.radius_m, low=0.0, low_open=True)
+            object.__setattr__(self, "radius_m", radius)
+        else:
+            size = _check_point("Mover", "size_m", self.size_m)
+            if min(size) <= 0.0:
+                raise _FieldError("Mover", "size_m", f"expected two sizes > 0, got {list(size)}")
+            object.__setattr__(self, "size_m", size)
+        default = _DEFAULT_WALL_HEIGHT_M if pillar else _DEFAULT_BOX_HEIGHT_M
+        height = default if self.height_m is None else self.height_m
+        height = _check_number("Mover", "height_m", height, low=0.0, low_open=True)
+        object.__setattr__(self, "height_m", height)
+
+    @property
+    def route(self) -> tuple[tuple[float, float], ...]:
+        """The polyline travelled: the path, closed back to path[0] for LOOP."""
+        first, last = self.path[0], self.path[-1]
+        closed = math.hypot(first[0] - last[0], first[1] - last[1]) <= _LENGTH_EPS_M
+        if self.loop is LoopMode.LOOP and not closed:
+            return (*self.path, first)
+        return self.path
+
+    @property
+    def reach_m(self) -> float:
+        """Farthest a point of the object lies from its centre (radius, half-diagonal)."""
+        if self.radius_m is not None:
+            return self.radius_m
+        size = self.size_m or (0.0, 0.0)
+        return math.hypot(size[0] / 2.0, size[1] / 2.0)
+
+    @property
+    def turns(self) -> bool:
+        """Whether the object's yaw ever changes: a box on a path with more than one direction."""
+        if self.kind is MoverKind.PILLAR:
+            return False
+        edges = np.diff(np.asarray(self.route), axis=0)
+        yaws = np.arctan2(edges[:, 1], edges[:, 0])
+        return bool(np.any(yaws != yaws[0]))
+
+    def path_clearance_m(self, x_m: float, y_m: float) -> float:
+        """Distance from a point to the area the object sweeps (negative inside it)."""
+        route = np.asarray(self.route)
+        p0, edge = route[:-1], np.diff(route, axis=0)
+        rel = np.array([x_m, y_m]) - p0
+        t = np.clip(np.sum(rel * edge, axis=1) / np.sum(edge * edge, axis=1), 0.0, 1.0)
+        gap = np.hypot(*(rel - t[:, None] * edge).T)
+        return float(gap.min()) - self.reach_m
+
+
 @dataclass(frozen=True)
 class Surface:
     """Floor or ceiling: a horizontal plane at height_m (the floor is at 0)."""
@@ -362,7 +492,8 @@ class World:
     """A whole world (DESIGN.md section 4).
 
     Construction checks the geometry: at least one vertical surface, and a start pose at least
-    :data:`START_CLEARANCE_M` from every wall, box and pillar.
+    :data:`START_CLEARANCE_M` from every wall, box and pillar, and from the whole area every
+    mover (:class:`Mover`) sweeps along its path.
     """
 
     name: str
@@ -378,14 +509,15 @@ class World:
     centreline: tuple[tuple[float, float], ...] | None = None
     time_limit_s: float = 120.0
     source: str | None = None  # file it was loaded from, for error messages
+    movers: tuple[Mover, ...] = ()
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name.strip():
             raise _FieldError("World", "name", f"expected a non-empty string, got {self.name!r}")
-        for name in ("walls", "pillars", "boxes"):
+        for name in ("walls", "pillars", "boxes", "movers"):
             object.__setattr__(self, name, tuple(getattr(self, name)))
-        if not (self.walls or self.pillars or self.boxes):
-            detail = "expected at least one surface in walls, pillars or boxes, got none"
+        if not (self.walls or self.pillars or self.boxes or self.movers):
+            detail = "expected at least one surface in walls, pillars, boxes or movers, got none"
             raise _FieldError("World", "walls", detail)
         if self.centreline is not None:
             line = _check_polyline("World", "centreline", self.centreline)
@@ -401,3 +533,12 @@ class World:
                 f"expected at least {START_CLEARANCE_M:g} m clearance (robot footprint)"
             )
             raise _FieldError("World", "start", detail)
+        for index, mover in enumerate(self.movers):
+            gap = mover.path_clearance_m(self.start.x_m, self.start.y_m)
+            if gap < START_CLEARANCE_M:
+                detail = (
+                    f"(x, y) = ({self.start.x_m:g}, {self.start.y_m:g}) is {gap:.2f} m from the "
+                    f"path of movers[{index}] (swept by its {mover.reach_m:g} m reach); expected "
+                    f"at least {START_CLEARANCE_M:g} m clearance from every mover's whole path"
+                )
+                raise _FieldError("World", "start", detail)

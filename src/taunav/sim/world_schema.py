@@ -19,6 +19,9 @@ from taunav.sim.world_model import (
     _DEFAULT_WALL_HEIGHT_M,
     Box,
     Goal,
+    LoopMode,
+    Mover,
+    MoverKind,
     Pillar,
     StartNoise,
     Surface,
@@ -39,7 +42,11 @@ __all__ = ["world_from_dict", "world_to_dict"]
 
 _TOP_KEYS: Final = (
     "name", "description", "walls", "pillars", "boxes", "floor", "ceiling", "start",
-    "start_noise", "goal", "centreline", "time_limit_s",
+    "start_noise", "goal", "centreline", "time_limit_s", "movers",
+)  # fmt: skip
+_MOVER_KEYS: Final = (
+    "kind", "radius_m", "size_m", "height_m", "texture", "path", "speed_mps", "start_delay_s",
+    "loop",
 )  # fmt: skip
 _TEXTURE_KEYS: Final = {
     TextureKind.BERNOULLI: ("kind", "p", "cell_m", "seed"),
@@ -181,6 +188,40 @@ def _read_boxes(reader: _Reader, data: object) -> tuple[Box, ...]:
     return tuple(boxes)
 
 
+def _read_choice(reader: _Reader, path: str, value: object, enum: type[Any]) -> Any:
+    names = [member.value for member in enum]
+    if value not in names:
+        hint = did_you_mean(str(value), names)
+        raise reader.fail(path, f"expected one of {', '.join(names)}, got {_got(value)}{hint}")
+    return enum(value)
+
+
+def _read_movers(reader: _Reader, data: object) -> tuple[Mover, ...]:
+    movers = []
+    for index, item in enumerate(reader.sequence("movers", data)):
+        path = f"movers[{index}]"
+        entry = reader.mapping(path, item, _MOVER_KEYS, ("kind", "path", "speed_mps"))
+        kind = _read_choice(reader, f"{path}.kind", entry["kind"], MoverKind)
+        loop = _read_choice(reader, f"{path}.loop", entry.get("loop", "once"), LoopMode)
+        texture = reader.texture(f"{path}.texture", entry.get("texture"))
+        movers.append(
+            reader.build(
+                path,
+                Mover,
+                kind=kind,
+                path=entry["path"],
+                speed_mps=entry["speed_mps"],
+                texture=texture,
+                radius_m=entry.get("radius_m"),
+                size_m=entry.get("size_m"),
+                height_m=entry.get("height_m"),
+                start_delay_s=entry.get("start_delay_s", 0.0),
+                loop=loop,
+            )
+        )
+    return tuple(movers)
+
+
 def _read_surface(reader: _Reader, path: str, data: object, *, ceiling: bool) -> Surface | None:
     if data is None:
         return None
@@ -224,8 +265,10 @@ def world_from_dict(
     walls = _read_walls(reader, top.get("walls") or [])
     pillars = _read_pillars(reader, top.get("pillars") or [])
     boxes = _read_boxes(reader, top.get("boxes") or [])
-    if not (walls or pillars or boxes):
-        raise reader.fail("walls", "expected at least one surface in walls, pillars or boxes")
+    movers = _read_movers(reader, top.get("movers") or [])
+    if not (walls or pillars or boxes or movers):
+        detail = "expected at least one surface in walls, pillars, boxes or movers"
+        raise reader.fail("walls", detail)
     floor = _read_surface(reader, "floor", top.get("floor"), ceiling=False)
     ceiling = _read_surface(reader, "ceiling", top.get("ceiling"), ceiling=True)
     start_data = reader.mapping("start", top["start"], ("x", "y", "theta_deg"), ("x", "y"))
@@ -270,6 +313,7 @@ def world_from_dict(
             centreline=top.get("centreline"),
             time_limit_s=top.get("time_limit_s", 120.0),
             source=source,
+            movers=movers,
         )
     except _FieldError as exc:
         raise reader.fail(exc.name, exc.detail) from None
@@ -347,4 +391,23 @@ def world_to_dict(world: World) -> dict[str, Any]:
         "centreline": None if world.centreline is None else [point(p) for p in world.centreline],
         "time_limit_s": world.time_limit_s,
     }
+    if world.movers:  # static worlds' files stay as they were
+        data["movers"] = [_mover_to_dict(mover) for mover in world.movers]
+    return data
+
+
+def _mover_to_dict(mover: Mover) -> dict[str, Any]:
+    data: dict[str, Any] = {"kind": mover.kind.value}
+    if mover.radius_m is not None:
+        data["radius_m"] = mover.radius_m
+    if mover.size_m is not None:
+        data["size_m"] = [float(mover.size_m[0]), float(mover.size_m[1])]
+    data.update(
+        height_m=mover.height_m,
+        texture=_texture_to_dict(mover.texture),
+        path=[[float(x), float(y)] for x, y in mover.path],
+        speed_mps=mover.speed_mps,
+        start_delay_s=mover.start_delay_s,
+        loop=mover.loop.value,
+    )
     return data
