@@ -63,14 +63,14 @@ if [ ! -x "$VENV/bin/python" ]; then
     "$SYSTEM_PY" -m venv --system-site-packages "$VENV"
 fi
 if [ -f "$STAMP" ] && [ "$STAMP" -nt "$ROOT/pyproject.toml" ] &&
-    "$VENV/bin/python" -c 'import rospy, taunav, pytest' >/dev/null 2>&1; then
+    "$VENV/bin/python" -c 'import rospy, taunav.config, pytest' >/dev/null 2>&1; then
     say "$VENV already has taunav and its dev tools"
 else
     say "pip install -e '.[dev]' into $VENV"
     "$VENV/bin/python" -m pip install --quiet --upgrade pip
     "$VENV/bin/python" -m pip install --quiet -e "$ROOT[dev]"
-    "$VENV/bin/python" -c 'import rospy, taunav, pytest' ||
-        fail "$VENV cannot import rospy, taunav and pytest together"
+    "$VENV/bin/python" -c 'import rospy, taunav.config, pytest' ||
+        fail "$VENV cannot import rospy, taunav (with its pydantic configuration) and pytest"
     touch "$STAMP"
 fi
 say "ready: $VENV/bin/pytest -m ros1 tests/ros"

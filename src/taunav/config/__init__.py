@@ -11,6 +11,9 @@ from here, and a robot-side node that imports its configuration loads nothing of
   :class:`RunConfig` and the pipeline's part.
 - :mod:`taunav.config.overrides`: dotted keys, coercion, ``--config`` files and ``--set``
   options, with "did you mean" for unknown keys.
+- :mod:`taunav.config.section`: what makes every section a frozen, strict pydantic dataclass
+  (:func:`~taunav.config.section.config_section`), its ConfigError messages, and the schema
+  (ranges, descriptions) that docs/config.md and the ROS parameters are generated from.
 """
 
 from __future__ import annotations

@@ -1,6 +1,8 @@
 """Typed configuration over nested frozen dataclasses: YAML files and ``--set key=value``.
 
-A configuration is a tree of frozen dataclasses (e.g. ``camera``, ``robot``, ``spa``, ...).
+A configuration is a tree of frozen dataclasses (e.g. ``camera``, ``robot``, ``spa``, ...;
+pydantic dataclasses made by :func:`~taunav.config.section.config_section`, strict, so text
+is converted here, never by the section).
 Keys are dotted paths into it (``spa.alpha_s``). Values from YAML or the command line are
 coerced to the field's declared type (bool, int, float, str, Enum by value, nested
 dataclass from a mapping); an unknown key is a :class:`~taunav.errors.ConfigError` with a
@@ -11,6 +13,7 @@ from __future__ import annotations
 
 import dataclasses
 import enum
+import functools
 import math
 import types
 import typing
@@ -42,6 +45,7 @@ def _fields(obj: object) -> dict[str, dataclasses.Field[Any]]:
     return {f.name: f for f in dataclasses.fields(cast("Any", obj)) if f.init}
 
 
+@functools.cache  # evaluating the annotations (Field(...) calls among them) is not free
 def _hints(cls: type) -> dict[str, Any]:
     return typing.get_type_hints(cls)
 
