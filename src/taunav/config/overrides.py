@@ -222,7 +222,7 @@ def _nest(overrides: Mapping[str, Any]) -> dict[str, Any]:
 
 def _apply(obj: T, tree: Mapping[str, Any], prefix: str) -> T:
     fields = _fields(obj)
-    hints = _hints(type(cast("object", obj)))
+    hints = _hints(cast("Any", type(obj)))
     changes: dict[str, Any] = {}
     for name, value in tree.items():
         key = f"{prefix}{name}"
