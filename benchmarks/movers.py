@@ -6,9 +6,10 @@ corridor 3, 5 or 7 m ahead at 0.3, 0.6 or 1.0 m/s; a box coming down it) with se
 (goal, collision, timeout, blocked), the time, the smallest clearance (movers included), how
 long the robot stood still (commanded speed < 0.05 m/s after the first second) and its largest
 lateral offset from the centreline (|x|: a dodge shows as a large one), and a per-world summary.
-The controller does not know about movers; this measures what happens, it asserts nothing.
+The controller waits for a mover coming into its path (``movers.enabled=true``; ``--no-yield``
+measures the controller without it); this measures what happens, it asserts nothing.
 
-    .venv/bin/python benchmarks/movers.py [--seeds 3] [--width 188 --height 120]
+    .venv/bin/python benchmarks/movers.py [--seeds 3] [--width 188 --height 120] [--no-yield]
 """
 
 # ruff: noqa: E402 (the thread pools are pinned before numpy is imported)
@@ -50,9 +51,15 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, default=3)
     parser.add_argument("--width", type=int, default=188)
     parser.add_argument("--height", type=int, default=120)
+    parser.add_argument("--no-yield", action="store_true", help="movers.enabled=false")
     args = parser.parse_args()
     config = apply_overrides(
-        RunConfig(), {"camera.width_px": args.width, "camera.height_px": args.height}
+        RunConfig(),
+        {
+            "camera.width_px": args.width,
+            "camera.height_px": args.height,
+            "movers.enabled": not args.no_yield,
+        },
     )
     period_s = 1.0 / config.camera.rate_hz
     runs: dict[str, list[dict[str, Any]]] = {}
@@ -85,6 +92,7 @@ def main() -> None:
             {
                 "benchmark": "movers",
                 "resolution": f"{args.width}x{args.height}",
+                "yield": not args.no_yield,
                 "summary": summary,
                 "runs": runs,
                 "machine": machine.machine(),

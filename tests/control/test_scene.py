@@ -85,6 +85,7 @@ def test_scene_values_are_the_file_names() -> None:
         "single_wall_right",
         "obstacle",
         "lost",
+        "yield",
     ]
     assert Scene.TURN_LEFT.side is Side.LEFT
     assert Scene.SINGLE_WALL_RIGHT.side is Side.RIGHT

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import array
 import math
+from dataclasses import replace
 
 import cv2
 import numpy as np
@@ -262,6 +263,22 @@ def test_message_fields_are_coerced_or_rejected_clearly() -> None:
 
 # -- TauValues: the features without a sample (unmeasured) -----------------------------------
 
+
+def test_approaching_counts_must_match_the_regions() -> None:
+    # Two regions, three approaching counts: the receiver cannot tell whose they are.
+    wire = TauValuesData(stamp_s=1.0, frame_id="", height=120, width=188, tau_fl=-1.0,
+                         tau_fr=-1.0, tau_l=-1.0, tau_r=-1.0, tau_c=-1.0, dt=0.05,
+                         regions=("left", "right"), counts=(1, 0),
+                         samples=np.array([2.0], np.float32), approaching=(1, 0, 0))  # fmt: skip
+    with pytest.raises(InputError, match="2 regions but 3 approaching"):
+        samples_from_wire(wire)
+    # None at all (an older sender): not measured, the controller sees no cue.
+    older = replace(wire, approaching=())
+    back = samples_from_wire(older)
+    assert back is not None
+    assert back.approaching == ()
+
+
 REFERENCE_NAMES = ("far_left", "left", "centre", "right", "far_right")
 
 
@@ -270,12 +287,15 @@ def test_samples_round_trip_keeps_the_features_the_camera_saw() -> None:
     # wire says unmeasured = 4 + 2 = 6, and the receiver sees n_seen = 6 + 6 = 12 as sent.
     taus = tuple(np.asarray(v, dtype=np.float64) for v in
                  ([1.0, 2.0, 3.0], [], [0.5, 4.0], [2.5], []))  # fmt: skip
-    sent = FrameSamples(REFERENCE_NAMES, taus, stamp_s=5.0, dt_s=0.0625, n_dropped=4, n_outside=2)
+    sent = FrameSamples(REFERENCE_NAMES, taus, stamp_s=5.0, dt_s=0.0625, n_dropped=4, n_outside=2,
+                        approaching=(0, 2, 1, 0, 0))  # fmt: skip
     wire = taus_to_wire(RoiTaus.missing(stamp_s=5.0), height=120, width=188, samples=sent)
     assert (wire.counts, wire.unmeasured) == ((3, 0, 2, 1, 0), 6)
+    assert wire.approaching == (0, 2, 1, 0, 0)
     back = samples_from_wire(wire)
     assert back is not None
     assert back.n_seen == sent.n_seen == 12
+    assert back.approaching == (0, 2, 1, 0, 0)  # the movers' cue crosses the wire as sent
     # One field carries the sum: the receiver counts all of them as undefined taus.
     assert (back.n_dropped, back.n_outside) == (6, 0)
     assert back.counts == sent.counts

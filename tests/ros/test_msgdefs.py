@@ -24,7 +24,7 @@ FIELDS = {
         ("float32", "tau_fl"), ("float32", "tau_fr"), ("float32", "tau_l"), ("float32", "tau_r"),
         ("float32", "tau_c"),
         ("float32", "dt"), ("string[]", "regions"), ("uint32[]", "counts"),
-        ("float32[]", "samples"), ("uint32", "unmeasured"),
+        ("float32[]", "samples"), ("uint32", "unmeasured"), ("uint32[]", "approaching"),
     ],
 }  # fmt: skip
 
@@ -62,7 +62,7 @@ def test_rosbags_round_trip_of_both_messages() -> None:
         header=header, height=480, width=752, tau_fl=1.0, tau_fr=-1.0, tau_l=2.0, tau_r=3.0,
         tau_c=4.0, dt=0.0625, regions=["left", "right"],
         counts=np.array([2, 1], dtype=np.uint32), samples=np.array([1.5, 2.5, 0.5], np.float32),
-        unmeasured=7,
+        unmeasured=7, approaching=np.array([3, 0], dtype=np.uint32),
     )  # fmt: skip
     back = store.deserialize_cdr(
         store.serialize_cdr(taus, "taunav_msgs/msg/TauValues"), "taunav_msgs/msg/TauValues"
@@ -71,6 +71,7 @@ def test_rosbags_round_trip_of_both_messages() -> None:
     assert (back.dt, back.regions, back.counts.tolist()) == (0.0625, ["left", "right"], [2, 1])
     assert back.samples.tolist() == [1.5, 2.5, 0.5]
     assert back.unmeasured == 7
+    assert back.approaching.tolist() == [3, 0]
 
 
 def test_comments_do_not_declare_fields() -> None:

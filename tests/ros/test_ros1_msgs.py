@@ -48,6 +48,7 @@ EXPECTED_MD5 = {
         # taunav's additions: the per-feature samples the Controller pools
         "float32 dt", "string[] regions", "uint32[] counts", "float32[] samples",
         "uint32 unmeasured",  # the features without a sample: seen, not blind
+        "uint32[] approaching",  # per region, features flowing towards the centre: movers
     ]),
 }  # fmt: skip
 
@@ -101,12 +102,13 @@ def test_messages_round_trip_through_their_wire_bytes(cache: Path) -> None:
         np.testing.assert_array_equal(getattr(back, name), getattr(flow, name))
 
     taus = loaded.tau_values(tau_fl=1.5, tau_fr=-1.0, tau_l=2.0, tau_r=2.5, tau_c=-1.0,
-                             unmeasured=42)  # fmt: skip
+                             unmeasured=42, approaching=[0, 5, 1])  # fmt: skip
     buffer = io.BytesIO()
     taus.serialize(buffer)
     back_taus = loaded.tau_values().deserialize(buffer.getvalue())
     assert (back_taus.tau_fl, back_taus.tau_fr, back_taus.tau_c) == (1.5, -1.0, -1.0)
     assert back_taus.unmeasured == 42
+    assert list(back_taus.approaching) == [0, 5, 1]
 
 
 def test_the_cache_is_reused_and_keyed_by_the_definitions(

@@ -278,11 +278,12 @@ def test_flow_taus_twist_round_trips(ros2: Any) -> None:
     counted = TauValuesData(stamp_s=4.0, frame_id="cam", height=120, width=188, tau_fl=2.5,
                             tau_fr=-1.0, tau_l=1.0, tau_r=-1.0, tau_c=-1.0, dt=0.0625,
                             regions=("left", "right"), counts=(2, 0), samples=[1.5, 2.5],
-                            unmeasured=9)  # fmt: skip
+                            unmeasured=9, approaching=(4, 1))  # fmt: skip
     wire = taus_to_msg(ros2, counted)
     assert wire.unmeasured == 9
     back_taus = taus_from_msg(wire)
     assert (back_taus.counts, back_taus.unmeasured) == ((2, 0), 9)
+    assert back_taus.approaching == (4, 1)
     assert back_taus.samples.tolist() == [1.5, 2.5]
 
     twist = twist_to_msg(ros2, TwistData(0.5, -0.25))

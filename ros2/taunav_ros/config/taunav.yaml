@@ -34,6 +34,8 @@
     perception:
       derotation: none
     tau:
+      approach_fraction: 0.5
+      approach_min_pxps: 3.0
       early_trim_fraction: 0.3
       early_window_s: 0.0
       feature_position: current
@@ -74,7 +76,7 @@
       obstacle_centre_tau_s: 3.5
       obstacle_confirm_count: 1
       obstacle_inner_ratio: 0.85
-      turn_centre_tau_s: 3.0
+      turn_centre_tau_s: 6.0
       turn_imbalance_s: 1.0
       urgent_centre_tau_s: 1.0
     safety:
@@ -110,9 +112,18 @@
       turn_rad: 0.785
       turn_rate_radps: 0.5
       wait_s: 0.5
+    movers:
+      clear_s: 0.3
+      cooldown_s: 5.0
+      enabled: false
+      max_wait_s: 15.0
+      min_features: 40
+      rest_min_features: 2
     robot:
       speed_mps: 0.5
     tau:
+      approach_fraction: 0.5
+      approach_min_pxps: 3.0
       early_trim_fraction: 0.3
       early_window_s: 0.0
       feature_position: current
@@ -147,6 +158,8 @@
       redetect_interval_frames: 10
       shi_tomasi_quality: 0.01
     tau:
+      approach_fraction: 0.5
+      approach_min_pxps: 3.0
       early_trim_fraction: 0.3
       early_window_s: 0.0
       feature_position: current
@@ -182,7 +195,7 @@
       obstacle_centre_tau_s: 3.5
       obstacle_confirm_count: 1
       obstacle_inner_ratio: 0.85
-      turn_centre_tau_s: 3.0
+      turn_centre_tau_s: 6.0
       turn_imbalance_s: 1.0
       urgent_centre_tau_s: 1.0
     safety:
@@ -218,6 +231,13 @@
       turn_rad: 0.785
       turn_rate_radps: 0.5
       wait_s: 0.5
+    movers:
+      clear_s: 0.3
+      cooldown_s: 5.0
+      enabled: false
+      max_wait_s: 15.0
+      min_features: 40
+      rest_min_features: 2
     robot:
       speed_mps: 0.5
     ros:
@@ -282,6 +302,8 @@
       max_keypoints: 5000
     layout: reference
     tau:
+      approach_fraction: 0.5
+      approach_min_pxps: 3.0
       early_trim_fraction: 0.3
       early_window_s: 0.0
       feature_position: current

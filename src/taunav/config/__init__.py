@@ -22,6 +22,7 @@ from taunav.config.camera import CameraConfig, CameraPreset
 from taunav.config.control import (
     ControllerConfig,
     LawsConfig,
+    MoversConfig,
     ObstacleConfig,
     ObstacleOffset,
     SafetyConfig,
@@ -70,6 +71,7 @@ __all__ = [
     "LayoutPreset",
     "LkParams",
     "MipFilter",
+    "MoversConfig",
     "ObstacleConfig",
     "ObstacleOffset",
     "PipelineConfig",

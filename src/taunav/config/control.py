@@ -1,7 +1,7 @@
 """Configuration of the controller: one tree of frozen, validated dataclasses.
 
-``ControllerConfig(spa, laws, scene, safety, obstacle, recovery)``; every leaf is a float, int,
-bool or Enum with its unit in its name, so the generic YAML / ``--set key=value`` layer
+``ControllerConfig(spa, laws, scene, safety, obstacle, recovery, movers)``; every leaf is a
+float, int, bool or Enum with its unit in its name, so the generic YAML / ``--set key=value`` layer
 (:mod:`taunav.config`) can address it as ``spa.alpha_s``, ``laws.kf``, ... Each section is a
 :func:`~taunav.config.section.config_section`: ranges on the fields, a
 :class:`~taunav.errors.ConfigError` naming the field, the expected range and the value it got.
@@ -23,6 +23,7 @@ from taunav.types import Side
 __all__ = [
     "ControllerConfig",
     "LawsConfig",
+    "MoversConfig",
     "ObstacleConfig",
     "ObstacleOffset",
     "RecoveryConfig",
@@ -183,9 +184,12 @@ class SceneConfig:
     commanded speed (:func:`at_speed`); the centre thresholds are times, kept at any speed.
     """
 
-    turn_centre_tau_s: Annotated[float, Field(gt=0.0, le=1000.0)] = 3.0
-    """Centre tau at or below which a turn can be declared, seconds (reference: 3 s, "of the
-    order of some seconds", ch. 8.2)."""
+    turn_centre_tau_s: Annotated[float, Field(gt=0.0, le=1000.0)] = 6.0
+    """Centre tau at or below which a turn can be declared, seconds. The reference's 3 s ("of
+    the order of some seconds", ch. 8.2) at its 1 m/s is 3 m of corridor left; at taunav's
+    0.5 m/s that is 6 s. Measured (docs/scenes.md): the centre tau is an unbiased time to the
+    wall ahead, and at 3 s no geometric turn of the ideal runs was classified as one (macro
+    recall 0.61; 0.90 at 6 s), and under a covered half image the turn came too late to make."""
     turn_imbalance_s: Annotated[float, Field(ge=0.0, le=1000.0)] = 1.0
     """Smallest |imbalance| that makes a small centre tau a turn, seconds, >=
     obstacle_balance_s."""
@@ -362,6 +366,42 @@ class RecoveryConfig:
 
 
 @config_section(words=_WORDS)
+class MoversConfig:
+    """Yielding to an object that moves into the path (docs/control.md, "Moving objects").
+
+    The cue is the tau stage's count of features whose flow points towards the principal point
+    (``tau.approach_min_pxps``, ``tau.approach_fraction``): no static surface does that while
+    the camera drives straight, so in a static world the cue is silent and this section changes
+    nothing. Only the path regions count (``left``, ``centre``, ``right``; of the eight-column
+    layout ``left`` to ``right``), only frames the sense phase pools (straight, settled), and
+    only in Sense-Perceive-Act mode (continuous mode turns while it senses).
+    """
+
+    enabled: bool = False
+    """True = wait for an object moving into the path. Off by default: the cue assumes straight
+    sense phases, and a recording whose robot turns while the controller senses (open loop,
+    tests/ros/same_commands.py) reads the rotation as an object coming."""
+    min_features: Annotated[int, Field(ge=1, le=100_000)] = 40
+    """Approaching features in the path regions, summed over the frames of one sense phase, at
+    which the robot stops and waits (the YIELD mode: zero command, no safety stop, no recovery).
+    """
+    rest_min_features: Annotated[int, Field(ge=1, le=100_000)] = 2
+    """While waiting at rest (the static world then has no flow), a frame with at least this many
+    approaching features in the path regions shows the object still coming (2: single features
+    at the edges of an object moving away, dragged by the occlusion, do not hold the wait)."""
+    clear_s: Annotated[float, Field(ge=0.0, le=600.0)] = 0.3
+    """Frames without the object coming (fewer than ``rest_min_features``) for this long end the
+    wait, seconds: the robot starts a fresh sense phase (one that sees the object coming again
+    waits again)."""
+    max_wait_s: Annotated[float, Field(gt=0.0, le=3600.0)] = 15.0
+    """Longest wait, seconds: then the robot falls back to the normal cycle (the obstacle
+    manoeuvre handles what is ahead) and ignores the cue for ``cooldown_s``."""
+    cooldown_s: Annotated[float, Field(ge=0.0, le=3600.0)] = 5.0
+    """After a wait that ran out, seconds during which the cue is ignored (no endless waiting
+    for something that keeps moving in front of the robot)."""
+
+
+@config_section(words=_WORDS)
 class ControllerConfig:
     """Everything the Sense-Perceive-Act controller is tuned by."""
 
@@ -377,6 +417,8 @@ class ControllerConfig:
     """Obstacle-ahead manoeuvre."""
     recovery: RecoveryConfig = field(default_factory=RecoveryConfig)
     """Leaving a stop, phantom centre readings, declaring the way blocked."""
+    movers: MoversConfig = field(default_factory=MoversConfig)
+    """Yielding to an object that moves into the path."""
 
 
 def at_speed(config: ControllerConfig, speed_mps: float) -> ControllerConfig:

@@ -280,3 +280,15 @@ class TauFilterConfig:
     feature_position: FeaturePosition = FeaturePosition.CURRENT
     """Where each feature's p is measured: CURRENT (thesis) or PREVIOUS frame (see
     :class:`~taunav.perception.tau.FeaturePosition`)."""
+    approach_min_pxps: Annotated[float, Field(gt=0.0, le=1.0e6)] = 3.0
+    """A feature counts as approaching the focus of expansion (something moving on its own:
+    static surfaces seen while driving straight flow away from it, eq. 3.7's tau > 0) when the
+    component of its flow towards the principal point is at least this, px/s, and at least
+    ``approach_fraction`` of its flow. Per region, in ``FrameSamples.approaching`` and
+    TauValues' ``approaching``; the controller's ``movers.*`` acts on them. The default is
+    above the tracking noise of a 188-px-wide image at 30 Hz (docs/control.md, "Moving
+    objects")."""
+    approach_fraction: Annotated[float, Field(ge=0.0, le=1.0)] = 0.5
+    """The inward component must also be at least this fraction of the flow's magnitude (0.5:
+    within 60 degrees of pointing straight at the principal point), so that a sideways flow
+    (rotation, noise along a wall) is not read as an approach."""

@@ -18,6 +18,7 @@ from taunav.config.camera import CameraConfig
 from taunav.config.control import (
     ControllerConfig,
     LawsConfig,
+    MoversConfig,
     ObstacleConfig,
     RecoveryConfig,
     SafetyConfig,
@@ -174,6 +175,8 @@ class RunConfig:
     """Obstacle avoidance manoeuvre."""
     recovery: RecoveryConfig = field(default_factory=RecoveryConfig)
     """Leaving a stop (creep, back off, turn), phantom centre taus, blocked."""
+    movers: MoversConfig = field(default_factory=MoversConfig)
+    """Yielding to an object that moves into the path."""
 
     def controller(self) -> ControllerConfig:
         """The controller's part of the configuration."""
@@ -184,6 +187,7 @@ class RunConfig:
             safety=self.safety,
             obstacle=self.obstacle,
             recovery=self.recovery,
+            movers=self.movers,
         )
 
     def pipeline(self, *, undistort: bool = False) -> PipelineConfig:

@@ -9,6 +9,8 @@ What each scene looks like in the five region taus (seconds, NaN = missing):
 - obstacle ahead (8.4): a small centre tau with balanced sides (or no sides at all);
 - lost: no side region valid and nothing close ahead.
 
+(``Scene.YIELD`` is the controller's wait for a moving object, not a classification.)
+
 :func:`classify_scene` is the stateless classification of one perceive step;
 :func:`update_scene` adds hysteresis through a small frozen :class:`SceneState` that the caller
 passes in and gets back, so one noisy sense phase does not flip the mode.
@@ -48,6 +50,9 @@ class Scene(Enum):
     SINGLE_WALL_RIGHT = "single_wall_right"
     OBSTACLE = "obstacle"
     LOST = "lost"
+    #: Not a classification: the controller waits for an object moving into its path
+    #: (:mod:`taunav.control.yielding`); classify_scene never returns it.
+    YIELD = "yield"
 
     @property
     def side(self) -> Side | None:

@@ -45,6 +45,15 @@ for good). With ``recovery.enabled = false`` a stop holds as before (lost until 
 comes back, STOPPED until :meth:`SpaController.reset`). Every command passes through the laws'
 saturation and :class:`~taunav.types.Command` (reverse only while backing off), and no law is
 applied to a missing region, so the output is always finite.
+
+Moving objects (``movers.*``, :mod:`taunav.control.yielding`): the frames a sense phase pools
+also tally the features flowing towards the principal point in the path regions (the tau
+stage's ``approaching`` counts of a :class:`~taunav.control.yielding.ApproachSample`; a plain
+FlowField carries none). A tally of ``movers.min_features`` at the perceive step makes the
+robot wait at rest instead of acting (mode YIELD, zero command, not a stop: no recovery); every
+frame of the wait is looked at, and the wait ends in a fresh sense phase once the object has
+gone by, or after ``movers.max_wait_s``. A static world has no such features, so there the
+controller runs exactly as without this.
 """
 
 from __future__ import annotations
@@ -83,6 +92,14 @@ from taunav.control.scene import (
     classify_scene,
     scene_applicable,
     update_scene,
+)
+from taunav.control.yielding import (
+    YieldOutcome,
+    YieldState,
+    path_approaching,
+    should_yield,
+    start_yield,
+    step_yield,
 )
 from taunav.errors import ConfigError, InputError
 from taunav.types import Command, RoiTaus, Side
@@ -179,6 +196,11 @@ class SpaController:
         """The scene currently acted on."""
         return self._mode
 
+    @property
+    def yield_state(self) -> YieldState:
+        """The wait for a moving object (``waits`` counts the waits since the reset)."""
+        return self._yield
+
     def reset(self) -> None:
         """Forget everything: the next step starts a fresh sense phase at its stamp."""
         self._pool.reset()
@@ -206,6 +228,8 @@ class SpaController:
         self._halt: StopReason | None = None
         self._recovery = RecoveryState()
         self._blind_frames = 0
+        self._yield = YieldState()
+        self._approach_tally = 0  # approaching path features pooled in this sense phase
 
     def needs_frame(self, stamp_s: float) -> bool:
         """Whether a step at ``stamp_s`` could use that frame's flow, now or as a reference.
@@ -233,7 +257,7 @@ class SpaController:
         last = self._last_stamp_s
         if not self._config.spa.enabled or last is None or not math.isfinite(stamp):
             return True
-        if self._recovery.active:
+        if self._recovery.active or self._yield.active:
             return True
         if stamp < last - self._config.safety.clock_reset_s or self._phase is not Phase.ACT:
             return True
@@ -285,6 +309,8 @@ class SpaController:
             self._blind_frames += 1
         if self._recovery.active:
             output = self._step_recovery(field, stamp)
+        elif self._yield.active:
+            output = self._step_yield(field, stamp)
         elif self._config.spa.enabled:
             output = self._step_spa(field, stamp)
         else:
@@ -320,6 +346,7 @@ class SpaController:
         self._phase_start_s = stamp_s
         if phase is Phase.SENSE:
             self._pool.reset()
+            self._approach_tally = 0
 
     def _elapsed(self, stamp_s: float, length_s: float) -> bool:
         return stamp_s - self._phase_start_s >= length_s - _TIME_EPS_S
@@ -330,6 +357,7 @@ class SpaController:
         settled_s = self._phase_start_s + self._config.spa.settle_s
         if stamp_s - field.dt_s >= settled_s - _TIME_EPS_S:
             self._pool.add(field)
+            self._approach_tally += path_approaching(field) or 0
 
     def _step_spa(self, field: PooledSample | None, stamp_s: float) -> ControlOutput:
         spa = self._config.spa
@@ -341,6 +369,10 @@ class SpaController:
         self._pool_field(field, stamp_s)
         if not self._elapsed(stamp_s, spa.alpha_s):
             return self._output(Command(self._speed_mps, 0.0))
+        if should_yield(
+            self._yield, stamp_s=stamp_s, tally=self._approach_tally, config=self._config.movers
+        ):
+            return self._begin_yield(stamp_s)
         enough = self._pool.n_frames >= spa.min_frames
         taus = self._pool.result() if enough else RoiTaus.missing(stamp_s=stamp_s)
         self._pool.reset()
@@ -454,6 +486,48 @@ class SpaController:
         else:
             yaw = choose_yaw_rate(mode, taus, laws=laws, c_single_wall_s=self._c_single_wall_s)
         return Command(self._speed_mps, yaw), decision.hold_s
+
+    # -- moving objects ----------------------------------------------------------------------
+
+    def _begin_yield(self, stamp_s: float) -> ControlOutput:
+        """A sense phase saw something coming into the path: stand still and watch it."""
+        self._pool.reset()
+        self._approach_tally = 0
+        self._yield = start_yield(self._yield, stamp_s=stamp_s)
+        return self._yield_output()
+
+    def _step_yield(self, field: PooledSample | None, stamp_s: float) -> ControlOutput:
+        """One frame of the wait; at its end the normal cycle resumes with a sense phase."""
+        decision = step_yield(
+            self._yield,
+            stamp_s=stamp_s,
+            approaching=None if field is None else path_approaching(field),
+            config=self._config.movers,
+        )
+        self._yield = decision.state
+        if decision.outcome is YieldOutcome.WAIT:
+            return self._yield_output()
+        # The robot stood still: what the scene was still holds, but a manoeuvre's timing
+        # does not (its offset may have timed out while waiting); it starts afresh.
+        self._obstacle = ObstacleState()
+        self._last_good_s = stamp_s
+        self._last_perceive_ok = True
+        self._turned_rad = 0.0
+        self._shifted_m = 0.0
+        self._mode = self._scene.mode
+        self._act_s = self._config.spa.beta_s
+        self._action = Command(self._speed_mps, 0.0)
+        self._start_phase(Phase.SENSE, stamp_s)
+        return self._output(self._action)
+
+    def _yield_output(self) -> ControlOutput:
+        self._mode = Scene.YIELD
+        return ControlOutput(
+            command=Command(0.0, 0.0),
+            phase=Phase.ACT,
+            mode=Scene.YIELD,
+            obstacle_phase=self._obstacle.phase,
+        )
 
     # -- recovery ----------------------------------------------------------------------------
 

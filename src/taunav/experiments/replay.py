@@ -162,6 +162,7 @@ class _McapOut:
             tau_c=msg.tau_c, dt=msg.dt, regions=list(msg.regions),
             counts=np.asarray(msg.counts, dtype=np.uint32), samples=msg.samples,
             unmeasured=msg.unmeasured,
+            approaching=np.asarray(msg.approaching, dtype=np.uint32),
         ))  # fmt: skip
 
     def twist(self, stamp_s: float, twist: TwistData) -> None:

@@ -10,9 +10,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Final
 
 import numpy as np
+import numpy.typing as npt
 
 from taunav.errors import InputError
 from taunav.perception.roi import RegionTaus, RoiLayout, TauFilterConfig, trim_sorted
@@ -23,12 +24,19 @@ if TYPE_CHECKING:
     from taunav.types import RoiTaus
 
 __all__ = [
+    "DEFAULT_APPROACH_FRACTION",
+    "DEFAULT_APPROACH_MIN_PXPS",
     "FrameSamples",
     "TauAccumulator",
+    "approaching_features",
     "frame_samples",
     "region_taus_from_flow",
     "roi_taus_from_flow",
 ]
+
+#: Defaults of ``tau.approach_min_pxps`` and ``tau.approach_fraction``.
+DEFAULT_APPROACH_MIN_PXPS: Final = TauFilterConfig().approach_min_pxps
+DEFAULT_APPROACH_FRACTION: Final = TauFilterConfig().approach_fraction
 
 
 @dataclass(frozen=True)
@@ -47,6 +55,10 @@ class FrameSamples:
         dt_s: The interval the flow measured, ``(stamp_s - dt_s, stamp_s]``, seconds, > 0.
         n_dropped: Features whose tau was undefined (zero or non-finite flow).
         n_outside: Features with a tau that no region holds.
+        approaching: Per region (layout order), features whose flow points towards the
+            principal point (:func:`approaching_features`): something moving on its own, when
+            the camera drives straight or stands still. Empty = not measured (e.g. a
+            TauValues without the field); otherwise one count per region.
     """
 
     names: tuple[str, ...]
@@ -55,6 +67,7 @@ class FrameSamples:
     dt_s: float
     n_dropped: int = 0
     n_outside: int = 0
+    approaching: tuple[int, ...] = ()
 
     def __post_init__(self) -> None:
         if len(self.names) != len(self.taus_s):
@@ -74,6 +87,14 @@ class FrameSamples:
         if not (math.isfinite(self.dt_s) and self.dt_s > 0.0):
             msg = f"FrameSamples.dt_s: expected a finite value > 0, got {self.dt_s!r}"
             raise InputError(msg)
+        approaching = tuple(int(n) for n in self.approaching)
+        if approaching and (len(approaching) != len(self.names) or min(approaching) < 0):
+            msg = (
+                f"FrameSamples.approaching: expected one count >= 0 per region "
+                f"({len(self.names)}) or none, got {list(self.approaching)}"
+            )
+            raise InputError(msg)
+        object.__setattr__(self, "approaching", approaching)
 
     @property
     def counts(self) -> tuple[int, ...]:
@@ -89,8 +110,52 @@ class FrameSamples:
         """The same samples rounded to float32, the precision of the wire (TauValues)."""
         rounded = tuple(values.astype(np.float32).astype(np.float64) for values in self.taus_s)
         return FrameSamples(
-            self.names, rounded, self.stamp_s, self.dt_s, self.n_dropped, self.n_outside
+            self.names,
+            rounded,
+            self.stamp_s,
+            self.dt_s,
+            self.n_dropped,
+            self.n_outside,
+            self.approaching,
         )
+
+
+def approaching_features(
+    field: FlowField,
+    *,
+    principal_point_px: tuple[float, float],
+    min_inward_pxps: float = DEFAULT_APPROACH_MIN_PXPS,
+    min_fraction: float = DEFAULT_APPROACH_FRACTION,
+) -> npt.NDArray[np.bool_]:
+    """Which features flow towards the principal point: the cue of something moving on its own.
+
+    A static surface seen by a camera that drives straight flows away from the focus of
+    expansion (the principal point): p . v > 0, eq. 3.7's tau d/d' is positive. A feature
+    whose flow points inwards, by ``-(p . v) / |p| >= min_inward_pxps`` and at least
+    ``min_fraction`` of ``|v|``, cannot be static; nor can any flow of a camera at rest, but
+    only inward flow is counted here (a mover moving outwards is leaving the path). Rotation
+    also gives inward flow on one side: the cue means something only while the camera does
+    not turn (the controller reads it in the sense phase and at rest).
+
+    Args:
+        field: Sparse flow; positions of the current frame.
+        principal_point_px: (cx, cy), pixels.
+        min_inward_pxps: Smallest inward component, px/s, > 0.
+        min_fraction: Smallest ratio of the inward component to ``|v|``, in [0, 1].
+
+    Returns:
+        Shape (N,) booleans over the field's features (False for non-finite values).
+    """
+    cx, cy = principal_point_px
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        px = field.x_px - cx
+        py = field.y_px - cy
+        radius_px = np.hypot(px, py)
+        speed_pxps = np.hypot(field.vx_pxps, field.vy_pxps)
+        inward_pxps = -(px * field.vx_pxps + py * field.vy_pxps) / radius_px
+        ok = np.isfinite(inward_pxps) & np.isfinite(speed_pxps) & (radius_px > 0.0)
+        inward = np.where(ok, inward_pxps, 0.0)
+        return ok & (inward >= min_inward_pxps) & (inward >= min_fraction * speed_pxps)
 
 
 def frame_samples(
@@ -99,14 +164,21 @@ def frame_samples(
     layout: RoiLayout,
     principal_point_px: tuple[float, float] | None = None,
     position: FeaturePosition = FeaturePosition.CURRENT,
+    approach_min_pxps: float = DEFAULT_APPROACH_MIN_PXPS,
+    approach_fraction: float = DEFAULT_APPROACH_FRACTION,
 ) -> FrameSamples:
     """Per-feature taus of one flow field (eq. 3.7 per feature, thesis 5.2), by region.
+
+    Also counts, per region, the features flowing towards the principal point
+    (:func:`approaching_features`; ``FrameSamples.approaching``).
 
     Args:
         field: Sparse flow of one frame pair.
         layout: Regions the features are assigned to.
         principal_point_px: (cx, cy) in pixels; None = ``((W - 1) / 2, (H - 1) / 2)``.
         position: Where each feature's p is measured (:class:`FeaturePosition`).
+        approach_min_pxps: ``tau.approach_min_pxps``.
+        approach_fraction: ``tau.approach_fraction``.
 
     Raises:
         InputError: If ``field`` is not a FlowField.
@@ -122,6 +194,16 @@ def frame_samples(
         width_px=field.width_px,
         height_px=field.height_px,
     )
+    point = check_principal_point(
+        principal_point_px, width_px=field.width_px, height_px=field.height_px
+    )
+    # An approaching feature has a flow of at least approach_min_pxps, so it has a tau.
+    inward = approaching_features(
+        field,
+        principal_point_px=point,
+        min_inward_pxps=approach_min_pxps,
+        min_fraction=approach_fraction,
+    )[taus.valid]
     return FrameSamples(
         names=layout.names,
         taus_s=tuple(taus.tau_s[row] for row in member),
@@ -129,6 +211,7 @@ def frame_samples(
         dt_s=float(field.dt_s),
         n_dropped=taus.n_dropped,
         n_outside=int(np.count_nonzero(~member.any(axis=0))),
+        approaching=tuple(int(np.count_nonzero(row & inward)) for row in member),
     )
 
 
@@ -204,6 +287,8 @@ class TauAccumulator:
                 layout=self._layout,
                 principal_point_px=self._principal_point_px,
                 position=self._config.feature_position,
+                approach_min_pxps=self._config.approach_min_pxps,
+                approach_fraction=self._config.approach_fraction,
             )
         elif isinstance(given, FrameSamples):
             if given.names != self._layout.names:

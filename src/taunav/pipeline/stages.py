@@ -313,6 +313,8 @@ class TauStage:
             layout=self._layout,
             principal_point_px=point,
             position=self._config.feature_position,
+            approach_min_pxps=self._config.approach_min_pxps,
+            approach_fraction=self._config.approach_fraction,
         ).as_float32()
         one_frame = TauAccumulator(self._layout, config=self._config)
         one_frame.add(samples)

@@ -420,6 +420,8 @@ class TauValuesData:
             or outside every region), integer in [0, 2**32 - 1] (uint32): with
             ``sum(counts)`` the features the camera saw, so a controller tells a still view
             (features, no taus) from a blind camera (no feature at all).
+        approaching: Per region (order of ``regions``), the frame's features flowing towards
+            the principal point (``FrameSamples.approaching``); empty = not measured.
     """
 
     stamp_s: float
@@ -436,6 +438,7 @@ class TauValuesData:
     counts: tuple[int, ...] = ()
     samples: Float32Array = field(default_factory=lambda: np.zeros(0, dtype=np.float32))
     unmeasured: int = 0
+    approaching: tuple[int, ...] = ()
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "stamp_s", _as_float("TauValuesData", "stamp_s", self.stamp_s))
@@ -467,6 +470,15 @@ class TauValuesData:
             )
             raise InputError(msg)
         object.__setattr__(self, "unmeasured", unmeasured)
+        approaching: object = self.approaching
+        if not isinstance(approaching, (list, tuple, np.ndarray)):
+            msg = f"TauValuesData.approaching: expected a list of integers, got {approaching!r}"
+            raise InputError(msg)
+        object.__setattr__(
+            self,
+            "approaching",
+            tuple(_as_int("TauValuesData", "approaching", value) for value in approaching),
+        )
 
 
 def taus_to_wire(
@@ -485,8 +497,9 @@ def taus_to_wire(
         width: Image columns.
         frame_id: Header frame.
         samples: The frame's per-feature taus by region (taunav's additional fields; its
-            ``n_dropped + n_outside`` features without a tau are ``unmeasured``); None = none
-            (``dt`` 0, empty ``regions``, ``counts`` and ``samples``, ``unmeasured`` 0).
+            ``n_dropped + n_outside`` features without a tau are ``unmeasured``; its
+            ``approaching`` counts are ``approaching``); None = none (``dt`` 0, empty
+            ``regions``, ``counts``, ``samples`` and ``approaching``, ``unmeasured`` 0).
 
     Raises:
         InputError: If the samples' features without a tau exceed uint32.
@@ -506,6 +519,7 @@ def taus_to_wire(
             "counts": samples.counts,
             "samples": values,
             "unmeasured": samples.n_dropped + samples.n_outside,
+            "approaching": samples.approaching,
         }
     return TauValuesData(
         stamp_s=taus.stamp_s,
@@ -530,7 +544,8 @@ def samples_from_wire(msg: TauValuesData) -> FrameSamples | None:
 
     Raises:
         InputError: If ``counts`` and ``regions`` differ in length, the counts do not add up to
-            the samples, a sample is negative or not finite, or ``dt`` is not > 0.
+            the samples, a sample is negative or not finite, ``dt`` is not > 0, or
+            ``approaching`` is neither empty nor one count per region.
     """
     if not msg.regions and not msg.counts and msg.samples.size == 0:
         return None
@@ -550,10 +565,21 @@ def samples_from_wire(msg: TauValuesData) -> FrameSamples | None:
     if not (np.isfinite(values).all() and (values >= 0.0).all()):
         text = "TauValues.samples: expected finite taus >= 0"
         raise InputError(text)
+    if msg.approaching and len(msg.approaching) != len(msg.regions):
+        text = (
+            f"TauValues: {len(msg.regions)} regions but {len(msg.approaching)} approaching "
+            "counts (expected one per region, or none)"
+        )
+        raise InputError(text)
     edges = np.cumsum((0, *msg.counts))
     per_region = tuple(values[a:b] for a, b in itertools.pairwise(edges))
     return FrameSamples(
-        msg.regions, per_region, stamp_s=msg.stamp_s, dt_s=msg.dt, n_dropped=msg.unmeasured
+        msg.regions,
+        per_region,
+        stamp_s=msg.stamp_s,
+        dt_s=msg.dt,
+        n_dropped=msg.unmeasured,
+        approaching=msg.approaching,
     )
 
 

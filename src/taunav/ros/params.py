@@ -112,7 +112,16 @@ NODE_NAMES: Final = ("optical_flow", "tau_computation", "controller", "combined"
 
 _PERCEPTION: Final = ("perception",)
 _TAU: Final = ("tau", "layout", "node.undistort", "node.yaw_rate_max_age_s")
-_CONTROL: Final = ("spa", "laws", "scene", "safety", "obstacle", "recovery", "robot.speed_mps")
+_CONTROL: Final = (
+    "spa",
+    "laws",
+    "scene",
+    "safety",
+    "obstacle",
+    "recovery",
+    "movers",
+    "robot.speed_mps",
+)
 
 # Leaf keys of those sections a node leaves out (it has no use for them).
 _NODE_EXCLUDED: Final = MappingProxyType({"optical_flow": ("perception.derotation",)})

@@ -20,3 +20,8 @@ string[] regions
 uint32[] counts
 float32[] samples
 uint32 unmeasured
+# Per region (same order as regions; empty = not measured): the frame's features whose flow
+# points towards the principal point, something moving on its own (a static surface seen while
+# driving straight flows away from it); the Controller waits for an object coming into its path
+# (docs/control.md, "Moving objects").
+uint32[] approaching

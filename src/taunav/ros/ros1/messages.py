@@ -110,6 +110,7 @@ def taus_from_ros(msg: Any) -> TauValuesData:
         width=msg.width, tau_fl=msg.tau_fl, tau_fr=msg.tau_fr, tau_l=msg.tau_l,
         tau_r=msg.tau_r, tau_c=msg.tau_c, dt=msg.dt, regions=tuple(msg.regions),
         counts=tuple(msg.counts), samples=msg.samples, unmeasured=msg.unmeasured,
+        approaching=tuple(msg.approaching),
     )  # fmt: skip
 
 
@@ -123,6 +124,7 @@ def taus_to_ros(api: Api, data: TauValuesData) -> Any:
     msg.dt, msg.regions, msg.counts = data.dt, list(data.regions), list(data.counts)
     msg.samples = np.asarray(data.samples, np.float32)  # numpy_msg: one tobytes()
     msg.unmeasured = data.unmeasured
+    msg.approaching = list(data.approaching)
     return msg
 
 

@@ -157,6 +157,7 @@ def taus_to_msg(ros: Ros2, data: TauValuesData) -> Any:
     msg.counts = array.array("I", data.counts)
     msg.samples = _float32s(data.samples)
     msg.unmeasured = data.unmeasured
+    msg.approaching = array.array("I", data.approaching)
     return msg
 
 
@@ -173,6 +174,7 @@ def taus_from_msg(msg: Any) -> TauValuesData:
         counts=tuple(msg.counts),
         samples=np.frombuffer(msg.samples, dtype=np.float32),
         unmeasured=msg.unmeasured,
+        approaching=tuple(msg.approaching),
     )
 
 
