@@ -31,7 +31,9 @@ def test_defaults_follow_the_thesis_and_reference() -> None:
     assert config.laws.kf_turn > config.laws.kf  # k'f > kf (ch. 8.2)
     assert config.laws.c_mode is SingleWallSetpoint.FIXED
     assert config.laws.yaw_rate_max_radps == 1.0
-    assert (config.scene.turn_centre_tau_s, config.scene.obstacle_centre_tau_s) == (3.0, 3.5)
+    # The reference's turn threshold, 3 s at its 1 m/s (3 m of corridor left), is 6 s at the
+    # default 0.5 m/s; its obstacle threshold 2 s at 1 m/s is 1 m, lengthened to 1.75 m.
+    assert (config.scene.turn_centre_tau_s, config.scene.obstacle_centre_tau_s) == (6.0, 3.5)
 
 
 @pytest.mark.parametrize(

@@ -79,7 +79,8 @@ def test_sweep_finds_the_threshold_that_separates_the_steps() -> None:
     # Two corridor steps (centre 8 s, far pair balanced) and two turn steps (centre 4 s, far
     # imbalance 3 - 1.5 = 1.5 s >= turn_imbalance_s 1 s). At laws.reference_speed_mps (0.5 m/s)
     # the thresholds are in effect as given.
-    scene = SceneConfig()
+    # The reference's 3 s threshold (the default is 6 s), so the sweep has a better one to find.
+    scene = SceneConfig(turn_centre_tau_s=3.0)
     v_ref = 0.5
     assert effective_scene_config(scene, speed_mps=v_ref) == scene
     turn = RoiTaus(far_left=3.0, left=5.0, centre=4.0, right=3.0, far_right=1.5)
