@@ -55,8 +55,9 @@ def test_path_regions_only_and_no_cue_without_counts() -> None:
     assert path_approaching(FrameSamples(NAMES, empty, 1.0, 0.05)) is None
 
 
-CONFIG = MoversConfig(enabled=True, min_features=4, rest_min_features=2, clear_s=0.3, max_wait_s=2.0,
-                      cooldown_s=1.0)  # fmt: skip
+CONFIG = MoversConfig(
+    enabled=True, min_features=4, rest_min_features=2, clear_s=0.3, max_wait_s=2.0, cooldown_s=1.0
+)
 
 
 def test_wait_resumes_after_clear_s_without_the_cue() -> None:
