@@ -421,7 +421,7 @@ class TaunavEnv(gymnasium.Env[Observation, ActionArray]):
         rgb = camera_rgb(self._nav.render())
         state = self._nav.state
         if self._inset is not None and state is not None:
-            self._inset.overlay(rgb, state.pose)
+            self._inset.overlay(rgb, state.pose, t_s=self._nav.stamp_s)
         return rgb
 
     # -- internals ------------------------------------------------------------------------

@@ -2,8 +2,9 @@
 
 The inset is a square map of the world in the top-right corner of the camera view, side
 `inset_side_px(width_px, height_px)`: walls and box sides light gray, pillars as circles, the
-centreline dark blue, the goal disc green and the robot a red dot with a heading tick. North
-(+y) is up, the scale fits the world's surfaces, centreline, start and goal with a margin.
+centreline dark blue, the goal disc green, moving objects orange where they are at the frame's
+time, and the robot a red dot with a heading tick. North (+y) is up, the scale fits the world's
+surfaces, movers' paths, centreline, start and goal with a margin.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from typing import TYPE_CHECKING, Final
 
 import numpy as np
 
+from taunav.sim.geometry import mover_obstacles
 from taunav.sim.world import world_circles, world_segments
 
 if TYPE_CHECKING:
@@ -27,6 +29,7 @@ _WALL_RGB: Final = (220, 220, 220)
 _CENTRELINE_RGB: Final = (70, 90, 200)
 _GOAL_RGB: Final = (40, 200, 70)
 _ROBOT_RGB: Final = (230, 40, 40)
+_MOVER_RGB: Final = (245, 150, 30)
 _BORDER_RGB: Final = (255, 255, 255)
 _MARGIN_FRACTION: Final = 0.06
 _MIN_INSET_PX: Final = 24
@@ -69,6 +72,10 @@ class TopDownInset:
         if len(circles):
             radius = circles[:, 2:3]
             points += [circles[:, 0:2] - radius, circles[:, 0:2] + radius]
+        for mover in world.movers:
+            reach_m = float(mover.radius_m or 0.0) if mover.size_m is None else max(mover.size_m)
+            path = np.asarray(mover.path, dtype=np.float64)
+            points += [path - reach_m, path + reach_m]
         if world.centreline is not None:
             points.append(np.asarray(world.centreline, dtype=np.float64))
         if world.goal is not None:
@@ -107,6 +114,7 @@ class TopDownInset:
             radius_px = max(1, round(r * self._px_per_m))
             cv2.circle(base, tuple(int(v) for v in centre), radius_px, _WALL_RGB, thickness=1)
         self._base = base
+        self._movers = world.movers
 
     @property
     def side_px(self) -> int:
@@ -120,10 +128,24 @@ class TopDownInset:
         row = half - (xy_m[:, 1] - self._centre_m[1]) * self._px_per_m
         return np.stack([np.round(col), np.round(row)], axis=1).astype(np.int32)
 
-    def draw(self, pose: Pose2D) -> npt.NDArray[np.uint8]:
-        """The map with the robot at ``pose`` (a new (side, side, 3) uint8 array)."""
+    def draw(self, pose: Pose2D, *, t_s: float = 0.0) -> npt.NDArray[np.uint8]:
+        """The map with the robot at ``pose`` and the movers at time ``t_s``, seconds.
+
+        Returns:
+            A new (side, side, 3) uint8 RGB array.
+        """
         cv2 = self._cv2
         image = self._base.copy()
+        if self._movers:
+            moved = mover_obstacles(self._movers, t_s)
+            for x0, y0, x1, y1 in moved.segments_m:
+                ends = self._to_px(np.array([[x0, y0], [x1, y1]]))
+                cv2.line(image, (int(ends[0][0]), int(ends[0][1])),
+                         (int(ends[1][0]), int(ends[1][1])), _MOVER_RGB)  # fmt: skip
+            for cx, cy, r in moved.circles_m:
+                centre = self._to_px(np.array([[cx, cy]]))[0]
+                radius_px = max(1, round(r * self._px_per_m))
+                cv2.circle(image, (int(centre[0]), int(centre[1])), radius_px, _MOVER_RGB, -1)
         tick_m = max(3.0 / self._px_per_m, 0.4)
         ends = self._to_px(
             np.array(
@@ -141,11 +163,16 @@ class TopDownInset:
         cv2.circle(image, centre, max(1, self._side_px // 40), _ROBOT_RGB, thickness=-1)
         return image
 
-    def overlay(self, rgb: npt.NDArray[np.uint8], pose: Pose2D) -> npt.NDArray[np.uint8]:
-        """Paste the map with the robot into the top-right corner of ``rgb`` (in place)."""
+    def overlay(
+        self, rgb: npt.NDArray[np.uint8], pose: Pose2D, *, t_s: float = 0.0
+    ) -> npt.NDArray[np.uint8]:
+        """Paste the map (robot at ``pose``, movers at ``t_s``) into ``rgb``'s top-right corner.
+
+        In place.
+        """
         side = self._side_px
         width = rgb.shape[1]
-        rgb[:side, width - side :] = self.draw(pose)
+        rgb[:side, width - side :] = self.draw(pose, t_s=t_s)
         rgb[:side, width - side] = _BORDER_RGB
         rgb[side - 1, width - side :] = _BORDER_RGB
         return rgb
