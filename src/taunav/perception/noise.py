@@ -19,6 +19,7 @@ standard normal z), which holds while more than half of the samples lie on smoot
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import Final
 
@@ -52,6 +53,21 @@ def _grid(size: int, count: int) -> npt.NDArray[np.intp]:
     return np.unique(np.linspace(1, size - 2, num=min(count, size - 2)).astype(np.intp))
 
 
+@functools.lru_cache(maxsize=8)
+def _neighbourhoods(height: int, width: int) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]:
+    """Rows and columns of the samples' 3x3 neighbourhoods: offsets -1, 0, +1, each a block.
+
+    Cached per image size (a camera keeps its size): the grid cost a fifth of the estimate.
+    """
+    rows = _grid(height, _GRID)
+    cols = _grid(width, _GRID)
+    gather_rows = np.concatenate((rows - 1, rows, rows + 1))
+    gather_cols = np.concatenate((cols - 1, cols, cols + 1))
+    gather_rows.setflags(write=False)
+    gather_cols.setflags(write=False)
+    return gather_rows, gather_cols
+
+
 def estimate_noise_std(gray: npt.NDArray[np.uint8]) -> float:
     """Pixel noise sigma of a gray frame, gray levels (module docstring).
 
@@ -65,13 +81,11 @@ def estimate_noise_std(gray: npt.NDArray[np.uint8]) -> float:
     height, width = gray.shape[:2]
     if height < 3 or width < 3:
         return 0.0
-    rows = _grid(height, _GRID)
-    cols = _grid(width, _GRID)
+    gather_rows, gather_cols = _neighbourhoods(height, width)
     # The 3x3 neighbourhoods of the samples in one gather, (3, rows, 3, cols) with the row
     # offsets -1, 0, +1 first; int16 holds |I * N| <= 16 x 255.
-    block = gray[np.concatenate((rows - 1, rows, rows + 1))]
-    near = block[:, np.concatenate((cols - 1, cols, cols + 1))].astype(np.int16)
-    up, mid, down = near.reshape(3, rows.size, 3, cols.size)
+    near = gray[gather_rows][:, gather_cols].astype(np.int16)
+    up, mid, down = near.reshape(3, gather_rows.size // 3, 3, gather_cols.size // 3)
     response = (
         4 * mid[:, 1]
         - 2 * (mid[:, 0] + mid[:, 2] + up[:, 1] + down[:, 1])

@@ -39,9 +39,11 @@ derotation_stats`.
 
 from __future__ import annotations
 
+import functools
 import math
 import warnings
 from dataclasses import dataclass
+from dataclasses import field as dataclass_field
 from enum import Enum
 from typing import TYPE_CHECKING
 
@@ -195,16 +197,29 @@ class TauStageOutput:
 
     Attributes:
         samples: Per-feature taus by region, float32-rounded: what the controller pools.
-        frame_taus: The thesis's per-frame region taus of these samples (section 5.2: trim,
-            average, missing below ``tau.min_count``): TauValues' contract fields.
         field: The flow the taus were computed from (undistorted and derotated when asked).
         derotation: Whether the rotation was removed (:class:`DerotationStatus`).
+        layout: The regions of ``samples``.
+        config: The trim and minimum count of :attr:`frame_taus`.
     """
 
     samples: FrameSamples
-    frame_taus: RegionTaus
     field: FlowField
-    derotation: DerotationStatus = DerotationStatus.OFF
+    derotation: DerotationStatus
+    layout: RoiLayout = dataclass_field(repr=False)
+    config: TauFilterConfig = dataclass_field(repr=False)
+
+    @functools.cached_property
+    def frame_taus(self) -> RegionTaus:
+        """The thesis's per-frame region taus of the samples: TauValues' contract fields.
+
+        Section 5.2: trim, average, missing below ``tau.min_count``. Computed when first
+        asked: the controller pools the samples and never reads these, and they cost a third
+        of the tau stage's time per frame (the ROS nodes publish them).
+        """
+        one_frame = TauAccumulator(self.layout, config=self.config)
+        one_frame.add(self.samples)
+        return one_frame.result_regions()
 
 
 class TauStage:
@@ -316,9 +331,7 @@ class TauStage:
             approach_min_pxps=self._config.approach_min_pxps,
             approach_fraction=self._config.approach_fraction,
         ).as_float32()
-        one_frame = TauAccumulator(self._layout, config=self._config)
-        one_frame.add(samples)
-        return TauStageOutput(samples, one_frame.result_regions(), field, status)
+        return TauStageOutput(samples, field, status, layout=self._layout, config=self._config)
 
     def _derotate(
         self, field: FlowField, yaw_rate_radps: float | None, point: tuple[float, float]
