@@ -98,8 +98,8 @@ def breakdown(cfg: episode.RunConfig) -> dict[str, float]:
 
     class Pipeline(real_pipeline):  # type: ignore[misc,valid-type]
         # The stages as run_episode drives them: flow (tracking) and taus, then control.
-        def sense(self, frame: Any, stamp_s: float) -> Any:
-            return timer.wrap("track", super().sense)(frame, stamp_s)
+        def sense(self, frame: Any, stamp_s: float, **options: Any) -> Any:
+            return timer.wrap("track", super().sense)(frame, stamp_s, **options)
 
         def act(self, taus: Any, stamp_s: float) -> Any:
             return timer.wrap("control", super().act)(taus, stamp_s)
