@@ -28,9 +28,14 @@ class Readings:
 
 
 def test_continuous_derotated_corridor_reaches_the_goal() -> None:
+    # The turn threshold of the thesis's reference (3 s): the 6 s default was validated for the
+    # Sense-Perceive-Act cycle. Continuous sensing classifies every frame, and at 6 s this run
+    # reads turns in the straight corridor, stops three times (the recovery's wait and creep)
+    # and reaches the goal at 32.2 s instead of 27.8 s (docs/scenes.md).
     config = run_config({
         "camera.width_px": 188, "camera.height_px": 120,
         "spa.enabled": False, "perception.derotation": "imu",
+        "scene.turn_centre_tau_s": 3.0,
     })  # fmt: skip
     readings = Readings()
     metrics = run_episode("corridor", seed=0, config=config, observer=readings, plots=False)
