@@ -459,6 +459,22 @@ def _launcher(kind: str) -> tuple[list[str], dict[str, str]]:
     return [str(exe)], env
 
 
+def _popen_with_sigint(args: list[str], **options: Any) -> subprocess.Popen[bytes]:
+    """Popen with SIGINT not ignored in the child, whatever this process was started with.
+
+    The node stops on SIGINT (Ctrl-C, ros2 launch). A shell that starts a job in the
+    background (``cmd &`` in a script, as a CI runner may) starts it with SIGINT ignored, which
+    the node would inherit and never stop. A handled signal is default again after exec.
+    """
+    previous = signal.getsignal(signal.SIGINT)
+    if previous is signal.SIG_IGN:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        return subprocess.Popen(args, **options)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 @pytest.mark.parametrize("kind", ["entry-point", "ament"])
 def test_combined_node_process_with_remaps_and_debug_image(
     graph: Graph, ros2_env: Any, tmp_path: Path, kind: str
@@ -472,7 +488,7 @@ def test_combined_node_process_with_remaps_and_debug_image(
         "-p", "spa.alpha_s:=0.3",
     ]  # fmt: skip
     with log_path.open("wb") as log:
-        process = subprocess.Popen(
+        process = _popen_with_sigint(
             args, env={**os.environ, **ros2_env, **extra_env}, stdout=log,
             stderr=subprocess.STDOUT,
         )  # fmt: skip
