@@ -104,15 +104,7 @@ class TopDownInset:
             centre = self._to_px(np.array([[world.goal.x_m, world.goal.y_m]]))[0]
             radius_px = max(1, round(world.goal.radius_m * self._px_per_m))
             cv2.circle(base, tuple(int(v) for v in centre), radius_px, _GOAL_RGB, thickness=1)
-        for x0, y0, x1, y1 in segments:
-            ends = self._to_px(np.array([[x0, y0], [x1, y1]]))
-            cv2.line(
-                base, tuple(int(v) for v in ends[0]), tuple(int(v) for v in ends[1]), _WALL_RGB
-            )
-        for cx, cy, r in circles:
-            centre = self._to_px(np.array([[cx, cy]]))[0]
-            radius_px = max(1, round(r * self._px_per_m))
-            cv2.circle(base, tuple(int(v) for v in centre), radius_px, _WALL_RGB, thickness=1)
+        self._draw_surfaces(base, segments, circles, _WALL_RGB, fill=False)
         self._base = base
         self._movers = world.movers
 
@@ -128,6 +120,32 @@ class TopDownInset:
         row = half - (xy_m[:, 1] - self._centre_m[1]) * self._px_per_m
         return np.stack([np.round(col), np.round(row)], axis=1).astype(np.int32)
 
+    def _draw_surfaces(
+        self,
+        image: npt.NDArray[np.uint8],
+        segments: npt.NDArray[np.float64],
+        circles: npt.NDArray[np.float64],
+        colour: tuple[int, int, int],
+        *,
+        fill: bool,
+    ) -> None:
+        """Segments (S, 4) as lines and circles (P, 3) as rings (or discs), in place."""
+        cv2 = self._cv2
+        for x0, y0, x1, y1 in segments:
+            ends = self._to_px(np.array([[x0, y0], [x1, y1]]))
+            cv2.line(
+                image,
+                (int(ends[0][0]), int(ends[0][1])),
+                (int(ends[1][0]), int(ends[1][1])),
+                colour,
+            )
+        for cx, cy, r in circles:
+            centre = self._to_px(np.array([[cx, cy]]))[0]
+            radius_px = max(1, round(r * self._px_per_m))
+            cv2.circle(
+                image, (int(centre[0]), int(centre[1])), radius_px, colour, -1 if fill else 1
+            )
+
     def draw(self, pose: Pose2D, *, t_s: float = 0.0) -> npt.NDArray[np.uint8]:
         """The map with the robot at ``pose`` and the movers at time ``t_s``, seconds.
 
@@ -138,14 +156,7 @@ class TopDownInset:
         image = self._base.copy()
         if self._movers:
             moved = mover_obstacles(self._movers, t_s)
-            for x0, y0, x1, y1 in moved.segments_m:
-                ends = self._to_px(np.array([[x0, y0], [x1, y1]]))
-                cv2.line(image, (int(ends[0][0]), int(ends[0][1])),
-                         (int(ends[1][0]), int(ends[1][1])), _MOVER_RGB)  # fmt: skip
-            for cx, cy, r in moved.circles_m:
-                centre = self._to_px(np.array([[cx, cy]]))[0]
-                radius_px = max(1, round(r * self._px_per_m))
-                cv2.circle(image, (int(centre[0]), int(centre[1])), radius_px, _MOVER_RGB, -1)
+            self._draw_surfaces(image, moved.segments_m, moved.circles_m, _MOVER_RGB, fill=True)
         tick_m = max(3.0 / self._px_per_m, 0.4)
         ends = self._to_px(
             np.array(
