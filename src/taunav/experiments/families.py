@@ -68,6 +68,17 @@ def _positive(owner: str, name: str, value: object, *, low: float = 0.0) -> floa
     return number
 
 
+def _angle(owner: str, name: str, value: object, *, low: float) -> float:
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, int | float)
+        or not (low <= float(value) <= _MAX_BEND_DEG)
+    ):
+        msg = f"{owner}.{name}: expected a number in [{low:g}, {_MAX_BEND_DEG:g}], got {value!r}"
+        raise WorldError(msg)
+    return float(value)
+
+
 def _probability(owner: str, value: object) -> float:
     if isinstance(value, bool) or not isinstance(value, int | float):
         msg = f"{owner}.p: expected a number in [0, 1], got {value!r}"
@@ -115,21 +126,29 @@ def _corridor_data(
     name: str,
     description: str,
     width_m: float,
-    leg_m: float,
-    exit_m: float,
-    bend_rad: float,
+    legs_m: tuple[float, ...],
+    bends_rad: tuple[float, ...],
     p: float,
     cell_m: float,
     time_limit_s: float | None,
 ) -> dict[str, Any]:
-    exit_dir = (-math.sin(bend_rad), math.cos(bend_rad))  # +y turned left by the bend
-    corner = (0.0, leg_m)
-    goal = (corner[0] + exit_m * exit_dir[0], corner[1] + exit_m * exit_dir[1])
-    tail = (goal[0] + TAIL_M * exit_dir[0], goal[1] + TAIL_M * exit_dir[1])
-    spine = [(0.0, -BACK_M), corner, tail] if bend_rad > 0.0 else [(0.0, -BACK_M), tail]
+    """World data of a corridor from the origin along +y, turned between its legs.
+
+    ``legs_m`` are the centreline's pieces, ``bends_rad`` the signed turns (+ = left) between
+    them: one more leg than bends.
+    """
+    turned = 0.0  # from +y, + = left: the direction is (-sin, cos), exact along +y
+    centreline = [(0.0, 0.0)]
+    for index, leg_m in enumerate(legs_m):
+        x, y = centreline[-1]
+        centreline.append((x - leg_m * math.sin(turned), y + leg_m * math.cos(turned)))
+        if index < len(bends_rad):
+            turned += bends_rad[index]
+    goal = centreline[-1]
+    tail = (goal[0] - TAIL_M * math.sin(turned), goal[1] + TAIL_M * math.cos(turned))
+    spine = [(0.0, -BACK_M), *centreline[1:-1], tail]
     half = width_m / 2.0
-    centreline = [(0.0, 0.0), corner, goal] if bend_rad > 0.0 else [(0.0, 0.0), goal]
-    length_m = leg_m + exit_m
+    length_m = sum(legs_m)
     limit = time_limit_s if time_limit_s is not None else max(60.0, _SECONDS_PER_M * length_m)
     return {
         "name": name,
@@ -191,9 +210,8 @@ class CorridorFamily:
                 f"Bernoulli walls p={self.p:g}"
             ),
             width_m=self.width_m,
-            leg_m=self.length_m,
-            exit_m=0.0,
-            bend_rad=0.0,
+            legs_m=(self.length_m,),
+            bends_rad=(),
             p=self.p,
             cell_m=self.cell_m,
             time_limit_s=self.time_limit_s,
@@ -203,13 +221,25 @@ class CorridorFamily:
 
 @dataclass(frozen=True)
 class BendFamily:
-    """A corridor with one left bend (``bend_deg`` = 90 is the L turn of thesis fig. 8.8).
+    """A corridor with one left bend and optionally a second (the U and Z turns).
+
+    ``bend_deg`` = 90 alone is the L turn of thesis fig. 8.8; ``then_deg`` adds a second corner
+    ``gap_m`` further on.
+    ``bend_deg=90, then_deg=90`` is a U-turn around a divider ``gap_m - width_m`` thick;
+    ``bend_deg=90, then_deg=-90`` a Z-turn (left, then right) whose middle leg is ``gap_m``
+    long.
 
     Attributes:
         width_m: Wall-to-wall width, metres, > 0.6.
-        leg_m: Centreline length from the start to the corner, metres, > 1.
-        exit_m: Centreline length from the corner to the goal, metres, > 1.
+        leg_m: Centreline length from the start to the (first) corner, metres, > 1.
+        exit_m: Centreline length from the last corner to the goal, metres, > 1.
         bend_deg: Left turn at the corner, degrees, in [0, 150]; 0 = straight.
+        then_deg: Turn at the second corner, degrees, in [-150, 150], + = left, - = right;
+            0 = no second corner. ``bend_deg + then_deg`` is at most 180 (no leg folds back
+            across an earlier one).
+        gap_m: Centreline length between the two corners, metres; used when ``then_deg`` is
+            not 0, and then longer by 0.2 m than both corners' mitre reaches
+            (``width_m / 2 * tan(|angle| / 2)`` each): the inner walls keep 0.2 m apart.
         p: Bernoulli texture density of both walls, in [0, 1].
         cell_m: Texture cell size, metres, > 0.
         time_limit_s: Episode time limit, seconds; None = 8 s per metre, at least 60 s.
@@ -219,6 +249,8 @@ class BendFamily:
     leg_m: float = 14.2
     exit_m: float = 13.8
     bend_deg: float = 90.0
+    then_deg: float = 0.0
+    gap_m: float = 3.2
     p: float = 0.05
     cell_m: float = 0.08
     time_limit_s: float | None = None
@@ -228,44 +260,71 @@ class BendFamily:
         object.__setattr__(self, "width_m", _positive(owner, "width_m", self.width_m, low=0.6))
         object.__setattr__(self, "leg_m", _positive(owner, "leg_m", self.leg_m, low=1.0))
         object.__setattr__(self, "exit_m", _positive(owner, "exit_m", self.exit_m, low=1.0))
-        bend = self.bend_deg
-        if (
-            isinstance(bend, bool)
-            or not isinstance(bend, int | float)
-            or not (0.0 <= float(bend) <= _MAX_BEND_DEG)
-        ):
-            msg = f"{owner}.bend_deg: expected a number in [0, {_MAX_BEND_DEG:g}], got {bend!r}"
-            raise WorldError(msg)
-        object.__setattr__(self, "bend_deg", float(bend))
+        object.__setattr__(self, "gap_m", _positive(owner, "gap_m", self.gap_m))
+        object.__setattr__(self, "bend_deg", _angle(owner, "bend_deg", self.bend_deg, low=0.0))
+        object.__setattr__(
+            self, "then_deg", _angle(owner, "then_deg", self.then_deg, low=-_MAX_BEND_DEG)
+        )
         object.__setattr__(self, "p", _probability(owner, self.p))
         object.__setattr__(self, "cell_m", _positive(owner, "cell_m", self.cell_m))
         if self.time_limit_s is not None:
             limit = _positive(owner, "time_limit_s", self.time_limit_s)
             object.__setattr__(self, "time_limit_s", limit)
+        if self.bend_deg + self.then_deg > 180.0:
+            msg = (
+                f"{owner}: bend_deg + then_deg = {self.bend_deg + self.then_deg:g} turns the "
+                "exit back across the first leg; expected at most 180"
+            )
+            raise WorldError(msg)
         # The inner wall's mitre point is (w/2) tan(bend/2) before the corner along each leg;
         # past the start (or the goal) the inner wall would fold back on itself.
         reach_m = self.width_m / 2.0 * math.tan(math.radians(self.bend_deg) / 2.0)
-        if reach_m >= min(self.leg_m, self.exit_m) - 0.5:
+        then_m = self.width_m / 2.0 * math.tan(math.radians(abs(self.then_deg)) / 2.0)
+        last_m = then_m if self.then_deg else reach_m
+        if reach_m >= self.leg_m - 0.5 or last_m >= self.exit_m - 0.5:
             msg = (
                 f"{owner}: bend_deg={self.bend_deg:g} with width_m={self.width_m:g} needs legs "
-                f"longer than {reach_m + 0.5:.2f} m, got leg_m={self.leg_m:g}, "
+                f"longer than {max(reach_m, last_m) + 0.5:.2f} m, got leg_m={self.leg_m:g}, "
                 f"exit_m={self.exit_m:g}"
+            )
+            raise WorldError(msg)
+        if self.then_deg and self.gap_m < reach_m + then_m + 0.2:
+            msg = (
+                f"{owner}: bend_deg={self.bend_deg:g} and then_deg={self.then_deg:g} with "
+                f"width_m={self.width_m:g} need gap_m >= {reach_m + then_m + 0.2:.2f}, "
+                f"got {self.gap_m:g}"
             )
             raise WorldError(msg)
 
     def world(self) -> World:
         """Build and validate the world."""
+        # Straight-through corners are left out: a 0 degree bend is the straight corridor.
+        legs = [self.leg_m]
+        bends = []
+        turns = [self.bend_deg, self.then_deg] if self.then_deg else [self.bend_deg]
+        gaps = [self.gap_m, self.exit_m] if self.then_deg else [self.exit_m]
+        for turn_deg, gap_m in zip(turns, gaps, strict=True):
+            if turn_deg:
+                bends.append(math.radians(turn_deg))
+                legs.append(gap_m)
+            else:
+                legs[-1] += gap_m
+        second = (
+            f", then a {abs(self.then_deg):g} deg {'left' if self.then_deg > 0 else 'right'} "
+            f"bend {self.gap_m:g} m on"
+            if self.then_deg
+            else ""
+        )
         data = _corridor_data(
             name="bend-family",
             description=(
                 f"generated corridor {self.width_m:g} m wide with a {self.bend_deg:g} deg left "
-                f"bend after {self.leg_m:g} m, {self.exit_m:g} m to the goal, Bernoulli walls "
-                f"p={self.p:g}"
+                f"bend after {self.leg_m:g} m{second}, {self.exit_m:g} m to the goal, "
+                f"Bernoulli walls p={self.p:g}"
             ),
             width_m=self.width_m,
-            leg_m=self.leg_m,
-            exit_m=self.exit_m,
-            bend_rad=math.radians(self.bend_deg),
+            legs_m=tuple(legs),
+            bends_rad=tuple(bends),
             p=self.p,
             cell_m=self.cell_m,
             time_limit_s=self.time_limit_s,
