@@ -17,7 +17,13 @@ continuous-raw, derotated in continuous-derotated); ``raw`` and ``derotated`` ar
 same frames, whichever the run used.
 
     .venv/bin/python benchmarks/derotation.py [--seed 0] [--width 376 --height 240] [--jobs 2]
-        [--worlds corridor,l-turn]
+        [--worlds corridor,l-turn] [--spec examples/sweeps/robustness.yaml ...]
+
+``--spec`` (repeatable) adds the worlds of a sweep spec: its bundled ids and every point of its
+generated families (e.g. the robustness and hard-geometry families), each at the study's own
+camera and the variants' keys (the spec's ``config`` and ``grid`` are not used). ``--worlds ''``
+leaves the bundled worlds out. Per-variant summaries are given over all worlds and, with
+``--spec``, over the bundled worlds and each spec's worlds on their own (``groups``).
 """
 
 # ruff: noqa: E402 (the thread pools are pinned before numpy is imported)
@@ -41,12 +47,13 @@ from taunav.config import run_config
 from taunav.config.perception import Derotation
 from taunav.experiments.episode import run_episode
 from taunav.experiments.suite import navigation_world_ids
+from taunav.experiments.sweep.parse import load_sweep_spec
 from taunav.perception.accumulate import TauAccumulator
 from taunav.perception.derotation import derotate_flow
 from taunav.perception.tau import tau_from_flow
 from taunav.sim.renderer import Renderer
 from taunav.sim.robot import wrap_angle_rad
-from taunav.sim.world import load_world
+from taunav.sim.world import World, load_world
 from taunav.types import FlowField
 
 VARIANTS: dict[str, dict[str, Any]] = {
@@ -105,8 +112,8 @@ class Errors:
 class Recorder:
     """Tau errors of every tracked frame of a run (an observer of run_episode)."""
 
-    def __init__(self, world: str, config: Any) -> None:
-        self._renderer = Renderer(load_world(world), config.camera)
+    def __init__(self, world: World, config: Any) -> None:
+        self._renderer = Renderer(world, config.camera)
         camera = config.camera
         self._focal, self._point = camera.fx_px, (camera.cx_px, camera.cy_px)
         self._period_s = 1.0 / camera.rate_hz
@@ -147,14 +154,26 @@ class Recorder:
                                         self._point)  # fmt: skip
 
 
+def resolve(key: str) -> tuple[str, World]:
+    """A bundled id, or ``<spec path>#<index>`` for the spec's index-th world: (label, world)."""
+    if "#" not in key:
+        return key, load_world(key)
+    path, index = key.rsplit("#", 1)
+    entry = load_sweep_spec(path).worlds[int(index)]
+    params = ",".join(f"{name}={value:g}" for name, value in entry.params)
+    return f"{entry.label}({params})" if params else entry.label, entry.build()
+
+
 def one_run(job: tuple[str, str, int, int, int]) -> dict[str, Any]:
-    world, variant, seed, width, height = job
+    key, variant, seed, width, height = job
     config = run_config({"camera.width_px": width, "camera.height_px": height,
                          **VARIANTS[variant]})  # fmt: skip
+    label, world = resolve(key)
     recorder = Recorder(world, config)
     metrics = run_episode(world, seed=seed, config=config, observer=recorder, plots=False)
     return {
-        "world": world, "variant": variant, "seed": seed, "success": metrics.success,
+        "world": label, "group": key.rsplit("#", 1)[0] if "#" in key else "bundled",
+        "variant": variant, "seed": seed, "success": metrics.success,
         "outcome": metrics.outcome, "collided": metrics.collided,
         "time_s": round(metrics.time_s, 3), "path_length_m": round(metrics.path_length_m, 3),
         "spl": None if metrics.spl is None else round(metrics.spl, 4),
@@ -176,11 +195,32 @@ def main() -> None:
     parser.add_argument("--height", type=int, default=240)
     parser.add_argument("--jobs", type=int, default=1)
     parser.add_argument("--worlds", default=",".join(navigation_world_ids()))
+    parser.add_argument("--spec", action="append", default=[], metavar="PATH")
     args = parser.parse_args()
     worlds = [w for w in args.worlds.split(",") if w]
+    for path in args.spec:  # validated here, before any episode runs
+        worlds += [f"{path}#{index}" for index in range(len(load_sweep_spec(path).worlds))]
     jobs = [(w, v, args.seed, args.width, args.height) for w in worlds for v in VARIANTS]
     with ProcessPoolExecutor(max_workers=max(1, args.jobs)) as pool:
         runs = list(pool.map(one_run, jobs))
+    summary = summarise(runs)
+    groups = sorted({r["group"] for r in runs})
+    by_group = (
+        {g: summarise([r for r in runs if r["group"] == g]) for g in groups}
+        if len(groups) > 1
+        else None
+    )
+    for r in runs:
+        del r["_pooled"]
+    print(json.dumps({
+        "benchmark": "derotation", "machine": machine.machine(), "seed": args.seed,
+        "camera_px": [args.width, args.height], "turning_radps": TURNING_RADPS,
+        "straight_radps": STRAIGHT_RADPS, "summary": summary, "groups": by_group, "runs": runs,
+    }, indent=1))  # fmt: skip
+
+
+def summarise(runs: list[dict[str, Any]]) -> dict[str, Any]:
+    """Per variant: success, collisions, means over the successes, SPL and pooled tau errors."""
     summary = {}
     for variant in VARIANTS:
         rows = [r for r in runs if r["variant"] == variant]
@@ -202,13 +242,7 @@ def main() -> None:
             "spl_mean": round(statistics.mean(r["spl"] or 0.0 for r in rows), 4),
             "tau_error": errors,
         }  # fmt: skip
-    for r in runs:
-        del r["_pooled"]
-    print(json.dumps({
-        "benchmark": "derotation", "machine": machine.machine(), "seed": args.seed,
-        "camera_px": [args.width, args.height], "turning_radps": TURNING_RADPS,
-        "straight_radps": STRAIGHT_RADPS, "summary": summary, "runs": runs,
-    }, indent=1))  # fmt: skip
+    return summary
 
 
 if __name__ == "__main__":
