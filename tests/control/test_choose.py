@@ -9,7 +9,7 @@ import pytest
 
 from taunav.config.control import LawsConfig, RecoveryConfig, SceneConfig, SingleWallSetpoint
 from taunav.control.centre import CentreTrack, read_centre, update_centre_track
-from taunav.control.choose import single_wall_setpoint
+from taunav.control.choose import choose_yaw_rate, single_wall_setpoint
 from taunav.control.scene import Scene
 from taunav.types import RoiTaus
 
@@ -124,3 +124,13 @@ def test_read_centre_scales_to_the_cruising_speed_and_sees_a_wall() -> None:
     assert reading.taus.right == 1.9 * factor
     assert reading.ahead_s == 2.0 * factor
     assert math.isnan(reading.centre_s)
+
+
+def test_a_remembered_turn_is_made_at_the_saturated_rate() -> None:
+    laws = LawsConfig()  # k'f = 1.3 rad/s per s, saturation 1 rad/s
+    wall = RoiTaus(far_left=2.53, left=2.70, centre=3.04, right=3.38, far_right=3.50)
+    # The turn law on a balanced wall: 1.3 x (2.53 - 3.50) = -1.26, saturated to -1: it would
+    # turn right, away from the opening remembered on the left.
+    assert choose_yaw_rate(Scene.TURN_LEFT, wall, laws=laws) == -1.0
+    assert choose_yaw_rate(Scene.TURN_LEFT, wall, laws=laws, remembered=True) == 1.0
+    assert choose_yaw_rate(Scene.TURN_RIGHT, wall, laws=laws, remembered=True) == -1.0

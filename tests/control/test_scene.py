@@ -15,10 +15,12 @@ from taunav.control.scene import (
     Scene,
     SceneState,
     classify_scene,
+    opened_side,
     scene_applicable,
     side_imbalance_s,
     update_scene,
 )
+from taunav.errors import InputError
 from taunav.types import RoiTaus
 
 NAN = math.nan
@@ -223,3 +225,100 @@ def test_an_obstacle_must_look_nearer_than_the_view_beside_it() -> None:
     # A ratio of 1000 or more switches it off.
     off = replace(SceneConfig(), obstacle_inner_ratio=1000.0)
     assert classify_scene(end_wall, config=off) is Scene.OBSTACLE
+
+
+# The l-turn under sensor fault occlude_right (188x120, seed 2): the step before the fault saw
+# all four sides, the left roomier by 9.09 - 4.32 = 4.77 s; then the right half went dark.
+BEFORE_COVER = RoiTaus(far_left=9.09, left=7.32, centre=5.89, right=5.34, far_right=4.32)
+COVERED_RIGHT = RoiTaus(far_left=NAN, left=7.83, centre=2.5, right=NAN, far_right=NAN)
+
+
+def test_a_side_that_vanishes_is_not_an_opening() -> None:
+    # Without the previous step, the empty right side with a wall ahead is a turn's opening.
+    assert classify_scene(COVERED_RIGHT, config=CFG) is Scene.TURN_RIGHT
+    # Both right regions were valid one perceive step ago: they went out of view. The turn
+    # follows the imbalance seen then (left roomier by 4.77 s >= 1 s).
+    assert classify_scene(COVERED_RIGHT, config=CFG, previous=BEFORE_COVER) is Scene.TURN_LEFT
+    # Balanced before (|4.6 - 4.32| < 1 s): no direction to go by, so the wall still seen is
+    # followed (thesis 8.3) rather than a guess turned into.
+    balanced = replace(BEFORE_COVER, far_left=4.6)
+    assert classify_scene(COVERED_RIGHT, config=CFG, previous=balanced) is Scene.SINGLE_WALL_LEFT
+    # An opening empties its side region by region: one region left the step before is not a
+    # vanished side, and the rule turns into the opening as before.
+    opening = replace(BEFORE_COVER, far_right=NAN)
+    assert classify_scene(COVERED_RIGHT, config=CFG, previous=opening) is Scene.TURN_RIGHT
+    # Covering the side that was roomier (the opening side of the turn) turns into it.
+    covered_left = RoiTaus(far_left=NAN, left=NAN, centre=2.5, right=5.0, far_right=4.0)
+    assert classify_scene(covered_left, config=CFG, previous=BEFORE_COVER) is Scene.TURN_LEFT
+
+
+def test_update_scene_remembers_the_previous_taus() -> None:
+    state = update_scene(SceneState(), BEFORE_COVER, config=CFG)
+    assert state.taus is BEFORE_COVER
+    # The vanished side is judged against the remembered step: no turn into the dark side.
+    state = update_scene(state, COVERED_RIGHT, config=CFG)
+    assert state.raw is Scene.TURN_LEFT
+    with pytest.raises(InputError, match=r"SceneState\.taus: expected RoiTaus or None"):
+        SceneState(taus=(1.0, 2.0))  # type: ignore[arg-type]
+
+
+# The 105 degree bend (2.2 m, 90 degree camera, seed 1): the inner wall ends at 21.77 s and the
+# far-left tau jumps from 2.61 to 6.20 s (+3.59 >= the 2 s opening_jump_s); 5.3 s later the
+# whole view is the wall beyond the corner, balanced (fl - fr = -0.97 s, below the 1 s turn
+# threshold) and every side within 1.6 x of the centre's 3.04 s, either way.
+BEFORE_OPEN = RoiTaus(
+    far_left=2.61, left=7.68, centre=9.00, right=7.14, far_right=4.18, stamp_s=21.10
+)
+OPENED = RoiTaus(far_left=6.20, left=7.77, centre=8.34, right=6.20, far_right=3.71, stamp_s=21.77)
+WALL_ACROSS = RoiTaus(
+    far_left=2.53, left=2.70, centre=3.04, right=3.38, far_right=3.50, stamp_s=27.10
+)
+MEMORY = replace(CFG, opening_memory_s=8.0, corner_centre_tau_s=3.5, turn_centre_tau_s=6.0)
+
+
+def test_opened_side() -> None:
+    assert opened_side((BEFORE_OPEN,), OPENED, jump_s=2.0) is Side.LEFT
+    assert opened_side((BEFORE_OPEN,), OPENED, jump_s=4.0) is None  # a 3.59 s rise only
+    # A far region lost counts as opened; both sides opening at once tells nothing.
+    assert opened_side((BEFORE_OPEN,), replace(OPENED, far_left=NAN), jump_s=2.0) is Side.LEFT
+    assert opened_side((BEFORE_OPEN,), replace(OPENED, far_right=7.0), jump_s=2.0) is None
+    assert opened_side((replace(BEFORE_OPEN, far_right=NAN),), OPENED, jump_s=2.0) is Side.LEFT
+
+
+def test_a_wall_across_turns_towards_the_remembered_opening() -> None:
+    assert classify_scene(WALL_ACROSS, config=MEMORY) is Scene.CORRIDOR  # no memory: ch. 8
+    assert classify_scene(WALL_ACROSS, config=MEMORY, opened=Side.LEFT) is Scene.TURN_LEFT
+    assert classify_scene(WALL_ACROSS, config=MEMORY, opened=Side.RIGHT) is Scene.TURN_RIGHT
+    # Not yet near (centre 3.6 s > 3.5 s), or a side farther than 1.6 x the centre: corridor.
+    far = replace(WALL_ACROSS, centre=3.6)
+    assert classify_scene(far, config=MEMORY, opened=Side.LEFT) is Scene.CORRIDOR
+    room = replace(WALL_ACROSS, right=5.0)  # 5.0 > 1.6 x 3.04 = 4.86
+    assert classify_scene(room, config=MEMORY, opened=Side.LEFT) is Scene.CORRIDOR
+    # Walls beside much nearer than a (phantom) centre: a corridor, not a facing wall
+    # (1.8 x 1.6 = 2.88 < 3.04).
+    beside = replace(WALL_ACROSS, left=1.8)
+    assert classify_scene(beside, config=MEMORY, opened=Side.LEFT) is Scene.CORRIDOR
+    # The centre lost, the sides within 3.5 s and within 1.6 x of each other (2.53 to 3.50):
+    # still a wall across; with a side at 1.5 s (3.50 / 1.5 = 2.3) they are walls beside.
+    blind_centre = replace(WALL_ACROSS, centre=NAN)
+    assert classify_scene(blind_centre, config=MEMORY, opened=Side.LEFT) is Scene.TURN_LEFT
+    corridor = replace(blind_centre, far_left=1.5)
+    assert classify_scene(corridor, config=MEMORY, opened=Side.LEFT) is Scene.CORRIDOR
+
+
+def test_update_scene_remembers_an_opening_for_opening_memory_s() -> None:
+    state = SceneState(mode=Scene.CORRIDOR)
+    for taus in (BEFORE_OPEN, OPENED):
+        state = update_scene(state, taus, config=MEMORY)
+    assert (state.opened, state.opened_s, state.mode) == (Side.LEFT, 21.77, Scene.CORRIDOR)
+    # 5.33 s later (within 8 s) the wall across: the turn at once, no hysteresis, remembered.
+    turned = update_scene(state, WALL_ACROSS, config=MEMORY)
+    assert (turned.mode, turned.remembered) == (Scene.TURN_LEFT, True)
+    # Forgotten after 8 s; and with the memory off nothing is remembered at all.
+    late = update_scene(state, replace(WALL_ACROSS, stamp_s=30.0), config=MEMORY)
+    assert (late.mode, late.remembered) == (Scene.CORRIDOR, False)
+    off = replace(MEMORY, opening_memory_s=0.0)  # the memory's default is 8 s
+    state = SceneState(mode=Scene.CORRIDOR)
+    for taus in (BEFORE_OPEN, OPENED, WALL_ACROSS):
+        state = update_scene(state, taus, config=off)
+    assert (state.opened, state.mode, state.remembered) == (None, Scene.CORRIDOR, False)

@@ -21,6 +21,7 @@ from taunav.errors import ConfigError
 from taunav.types import Side
 
 __all__ = [
+    "NO_INNER_TEST",
     "ControllerConfig",
     "LawsConfig",
     "MoversConfig",
@@ -31,6 +32,7 @@ __all__ = [
     "SceneConfig",
     "SingleWallSetpoint",
     "SpaConfig",
+    "at_camera",
     "at_speed",
 ]
 
@@ -168,6 +170,17 @@ class LawsConfig:
     Without it the default gains limit-cycled at 0.3 m/s (saturated +-1 rad/s on alternate cycles)
     and turned too late at 1 m/s."""
 
+    reference_hfov_deg: Annotated[float, Field(ge=0.0, lt=180.0)] = 122.0
+    """Horizontal field of view the gains and the side-tau thresholds are given for, degrees
+    (the MYNT S1030's, thesis table 9.1); 0 = use them as given with any camera. A side region
+    sees a wall at d metres beside the path at tau = d / (v tan(theta)), and with the region a
+    fixed share of the image tan(theta) scales with tan(hfov / 2): a 64 degree camera reads 2.9
+    times the taus of the 122 degree one for the same wall, so the same gains are 2.9 times as
+    strong (the corridor law limit-cycled at +-1 rad/s). :func:`at_camera` scales kf, km,
+    kf_turn, km_turn, k_single_wall and the obstacle offset's gain by
+    ``tan(hfov / 2) / tan(reference_hfov_deg / 2)``, and divides the Single Wall set-point,
+    the side-imbalance thresholds and the obstacle offset's set-point change by it."""
+
     def __post_init__(self) -> None:
         _check_order(self, "c_min_s", "c_max_s")
 
@@ -219,6 +232,33 @@ class SceneConfig:
     obstacle_confirm_count: Annotated[int, Field(ge=1, le=1000)] = 1
     """The same for switching to ``obstacle``. Lower than confirm_count by default: a
     late obstacle is worse than a needless swerve."""
+
+    opening_memory_s: Annotated[float, Field(ge=0.0, le=1000.0)] = 8.0
+    """How long a side seen to open is remembered, seconds of frame stamps at
+    ``laws.reference_speed_mps`` (4 m at 0.5 m/s; it scales with the speed like the imbalance
+    thresholds, so it is a distance); 0 = no memory. A wall across the whole view turns
+    towards the side that opened within this time (rule 6 of ``classify_scene``;
+    docs/control.md, "Corners seen as a wall"): a bend sharper than the camera's view shows
+    no opening at its corner, only the wall beyond it. Measured on the hard-geometry sweep
+    (2.2 m bends at 105 and 120 degrees, 90 degree camera): 0 of 24 without, 24 of 24 with."""
+    opening_jump_s: Annotated[float, Field(gt=0.0, le=1000.0)] = 2.0
+    """Rise of a side's far-region tau over its smallest value in the last three perceive
+    steps (or the far region lost) that counts as the side opening, seconds; scales with the
+    speed as the imbalance thresholds do, but not with the camera: the jump is from the wall
+    beside the robot to what lies beyond its end."""
+    corner_centre_tau_s: Annotated[float, Field(gt=0.0, le=1000.0)] = 4.0
+    """Centre tau at or below which a wall across the view turns towards a remembered
+    opening, seconds (2 m at 0.5 m/s). The turn is made in place (``corner_turn_rad`` per act
+    phase): turning while driving, at the saturated 0.5 m radius, cut the inner corner when
+    started early and met the wall beyond it when started late."""
+    corner_turn_rad: Annotated[float, Field(gt=0.0, le=math.pi)] = 0.785
+    """How far one corner turn turns in place, radians, in one act phase lengthened to it at
+    the saturated yaw rate (45 degrees at 1 rad/s: 0.79 s). The next sense phase looks along
+    the new heading; if the wall is still across it, the next perceive step turns again."""
+    wall_across_ratio: Annotated[float, Field(gt=1.0, le=1000.0)] = 1.6
+    """A view is a wall across the path when every valid side region's tau is within this
+    factor of the centre's, either way (a facing surface has one tau everywhere; a bend's
+    outer wall seen obliquely read 1.3 x the centre in the 120 degree bend)."""
 
     def __post_init__(self) -> None:
         _check_order(self, "obstacle_balance_s", "turn_imbalance_s")
@@ -419,6 +459,60 @@ class ControllerConfig:
     """Leaving a stop, phantom centre readings, declaring the way blocked."""
     movers: MoversConfig = field(default_factory=MoversConfig)
     """Yielding to an object that moves into the path."""
+    camera_hfov_deg: Annotated[float | None, Field(gt=0.0, lt=180.0)] = None
+    """Horizontal field of view of the camera whose taus the controller reads, degrees (what
+    :func:`at_camera` scales for); None = ``laws.reference_hfov_deg``, the gains as given.
+    ``RunConfig.controller()`` sets it from ``camera.hfov_deg``."""
+
+
+#: ``scene.obstacle_inner_ratio`` at or above this switches the inner-region test off.
+NO_INNER_TEST: Final = 1000.0
+
+
+def at_camera(config: ControllerConfig) -> ControllerConfig:
+    """The configuration in effect for the camera of ``config.camera_hfov_deg``.
+
+    Gains on side-region taus scale by ``r = tan(hfov / 2) / tan(reference / 2)``, tau
+    set-points and thresholds on side taus by ``1 / r`` (``laws.reference_hfov_deg``); the
+    centre's thresholds are times to the surface ahead, the same with any camera, and so are
+    the yaw-rate limits. Unchanged without a camera field of view, with the reference at 0, or
+    at the reference itself.
+
+    Args:
+        config: Configuration with gains for ``laws.reference_hfov_deg``.
+
+    Returns:
+        A new configuration (``config`` itself when nothing scales).
+    """
+    hfov_deg, ref_deg = config.camera_hfov_deg, config.laws.reference_hfov_deg
+    if hfov_deg is None or ref_deg <= 0.0 or hfov_deg == ref_deg:
+        return config
+    ratio = math.tan(math.radians(hfov_deg) / 2.0) / math.tan(math.radians(ref_deg) / 2.0)
+    laws = config.laws
+    scaled_laws = replace(
+        laws,
+        kf=min(100.0, laws.kf * ratio),
+        km=min(100.0, laws.km * ratio),
+        kf_turn=min(100.0, laws.kf_turn * ratio),
+        km_turn=min(100.0, laws.km_turn * ratio),
+        k_single_wall=min(100.0, laws.k_single_wall * ratio),
+        c_single_wall_s=min(1000.0, laws.c_single_wall_s / ratio),
+    )
+    obstacle = replace(
+        config.obstacle,
+        k_offset=min(100.0, config.obstacle.k_offset * ratio),
+        offset_tau_delta_s=min(1000.0, config.obstacle.offset_tau_delta_s / ratio),
+    )
+    # The obstacle's inner-region test compares the centre (a time to what is ahead) with the
+    # inner taus (walls beside, read through the camera's scale).
+    inner = config.scene.obstacle_inner_ratio
+    scene = replace(
+        config.scene,
+        turn_imbalance_s=min(1000.0, config.scene.turn_imbalance_s / ratio),
+        obstacle_balance_s=min(1000.0, config.scene.obstacle_balance_s / ratio),
+        obstacle_inner_ratio=inner if inner >= NO_INNER_TEST else inner * ratio,
+    )
+    return replace(config, laws=scaled_laws, scene=scene, obstacle=obstacle)
 
 
 def at_speed(config: ControllerConfig, speed_mps: float) -> ControllerConfig:
@@ -463,5 +557,7 @@ def at_speed(config: ControllerConfig, speed_mps: float) -> ControllerConfig:
         config.scene,
         turn_imbalance_s=min(1000.0, config.scene.turn_imbalance_s / ratio),
         obstacle_balance_s=min(1000.0, config.scene.obstacle_balance_s / ratio),
+        opening_jump_s=min(1000.0, config.scene.opening_jump_s / ratio),
+        opening_memory_s=min(1000.0, config.scene.opening_memory_s / ratio),
     )
     return replace(config, laws=scaled_laws, scene=scene, obstacle=obstacle)

@@ -188,6 +188,7 @@ class RunConfig:
             obstacle=self.obstacle,
             recovery=self.recovery,
             movers=self.movers,
+            camera_hfov_deg=self.camera.hfov_deg,
         )
 
     def pipeline(self, *, undistort: bool = False) -> PipelineConfig:

@@ -31,7 +31,12 @@ __all__ = ["choose_yaw_rate", "single_wall_setpoint"]
 
 
 def choose_yaw_rate(
-    scene: Scene, taus: RoiTaus, *, laws: LawsConfig, c_single_wall_s: float | None = None
+    scene: Scene,
+    taus: RoiTaus,
+    *,
+    laws: LawsConfig,
+    c_single_wall_s: float | None = None,
+    remembered: bool = False,
 ) -> float:
     """The motion primitive of ``scene`` applied to ``taus`` (CHOOSEACTION of Algorithm 1).
 
@@ -46,6 +51,8 @@ def choose_yaw_rate(
         taus: Region taus, seconds.
         laws: Gains, set-point and saturation.
         c_single_wall_s: Single Wall set-point, seconds; None = ``laws.c_single_wall_s``.
+        remembered: A TURN towards a remembered opening (``SceneState.remembered``): the
+            saturated yaw rate towards its side, since its taus show no side roomier.
 
     Returns:
         Saturated yaw rate, rad/s, positive = left.
@@ -56,9 +63,9 @@ def choose_yaw_rate(
     if scene is Scene.CORRIDOR:
         u = tau_balancing(taus, kf=laws.kf, km=laws.km)
     elif scene in (Scene.TURN_LEFT, Scene.TURN_RIGHT):
-        if balancing_form(taus) is BalancingForm.NONE:
+        if remembered or balancing_form(taus) is BalancingForm.NONE:
             # The open side's regions are empty: k'f (tau_open - tau_wall) with an unbounded
-            # tau_open saturates.
+            # tau_open saturates. A remembered opening is out of view: the same.
             sign = 1.0 if scene is Scene.TURN_LEFT else -1.0
             u = sign * laws.yaw_rate_max_radps
         else:

@@ -63,7 +63,7 @@ from collections import deque
 from dataclasses import replace
 from typing import TYPE_CHECKING, Final
 
-from taunav.config.control import ControllerConfig, at_speed
+from taunav.config.control import ControllerConfig, at_camera, at_speed
 from taunav.config.run import DEFAULT_SPEED_MPS
 from taunav.control.centre import CentreTrack, read_centre, update_centre_track
 from taunav.control.choose import choose_yaw_rate, single_wall_setpoint
@@ -171,8 +171,9 @@ class SpaController:
         self._config = config
         self._pool = accumulator
         self._speed_mps = saturate_speed(float(speed), max_mps=config.laws.speed_max_mps)
-        # Gains and saturations as they apply at this speed (laws.reference_speed_mps).
-        self._effective = at_speed(config, self._speed_mps)
+        # Gains and saturations as they apply with this camera (laws.reference_hfov_deg) and at
+        # this speed (laws.reference_speed_mps).
+        self._effective = at_speed(at_camera(config), self._speed_mps)
         self._window: deque[tuple[float, PooledSample]] = deque()
         self.reset()
 
@@ -484,7 +485,19 @@ class SpaController:
             steer = Scene.CORRIDOR if scene_applicable(Scene.CORRIDOR, taus) else raw
             yaw = choose_yaw_rate(steer, taus, laws=laws, c_single_wall_s=self._c_single_wall_s)
         else:
-            yaw = choose_yaw_rate(mode, taus, laws=laws, c_single_wall_s=self._c_single_wall_s)
+            yaw = choose_yaw_rate(
+                mode,
+                taus,
+                laws=laws,
+                c_single_wall_s=self._c_single_wall_s,
+                remembered=self._scene.remembered,
+            )
+            if self._scene.remembered and yaw != 0.0:
+                # A corner turn: corner_turn_rad in place, in one act phase. Turning while
+                # driving (a 0.5 m radius at saturation) cuts the inner corner when started
+                # early and meets the wall beyond it when started late; in place it does
+                # neither, and the next sense phase looks along the new heading.
+                return Command(0.0, yaw), self._effective.scene.corner_turn_rad / abs(yaw)
         return Command(self._speed_mps, yaw), decision.hold_s
 
     # -- moving objects ----------------------------------------------------------------------
