@@ -7,7 +7,13 @@ from dataclasses import replace
 
 import pytest
 
-from taunav.config import apply_overrides, config_keys, config_to_dict, parse_set_options
+from taunav.config import (
+    apply_overrides,
+    config_keys,
+    config_to_dict,
+    parse_set_options,
+    run_config,
+)
 from taunav.config.control import (
     ControllerConfig,
     LawsConfig,
@@ -18,6 +24,7 @@ from taunav.config.control import (
     SceneConfig,
     SingleWallSetpoint,
     SpaConfig,
+    at_camera,
     at_speed,
 )
 from taunav.control.laws import Side
@@ -152,3 +159,40 @@ def test_at_speed_scales_gains_saturation_and_set_point_linearly() -> None:
     assert at_speed(base, 0.0) is base
     off = replace(base, laws=replace(base.laws, reference_speed_mps=0.0))
     assert at_speed(off, 1.0) is off
+    # The opening memory is a distance: 8 s at 0.5 m/s, 4 s at 1 m/s (4 m either way).
+    assert fast.scene.opening_memory_s == pytest.approx(4.0)
+    assert fast.scene.opening_jump_s == pytest.approx(1.0)
+
+
+def test_at_camera_scales_side_tau_gains_and_thresholds() -> None:
+    # A side region a fixed share of the image sees a wall d beside the path at
+    # tau = d / (v tan(theta)), tan(theta) proportional to tan(hfov / 2): a 64 degree camera
+    # reads tan(61 deg) / tan(32 deg) = 1.804 / 0.625 = 2.887 times the taus of the 122 degree
+    # reference. Gains on side taus shrink by r = 0.3464, side-tau thresholds grow by 1 / r.
+    base = ControllerConfig(camera_hfov_deg=64.0)
+    narrow = at_camera(base)
+    r = math.tan(math.radians(32.0)) / math.tan(math.radians(61.0))
+    assert r == pytest.approx(0.3464, abs=1e-4)
+    assert narrow.laws.kf == pytest.approx(0.2 * r)
+    assert narrow.laws.km == pytest.approx(0.1 * r)
+    assert narrow.laws.kf_turn == pytest.approx(1.3 * r)
+    assert narrow.laws.k_single_wall == pytest.approx(0.5 * r)
+    assert narrow.laws.c_single_wall_s == pytest.approx(2.0 / r)
+    assert narrow.obstacle.k_offset == pytest.approx(1.0 * r)
+    assert narrow.scene.turn_imbalance_s == pytest.approx(1.0 / r)
+    assert narrow.scene.obstacle_balance_s == pytest.approx(0.5 / r)
+    assert narrow.scene.obstacle_inner_ratio == pytest.approx(0.85 * r)
+    # Times to what is ahead, the yaw limit and the opening jump are the same with any camera.
+    assert narrow.scene.turn_centre_tau_s == base.scene.turn_centre_tau_s
+    assert narrow.scene.corner_centre_tau_s == base.scene.corner_centre_tau_s
+    assert narrow.scene.opening_jump_s == base.scene.opening_jump_s
+    assert narrow.laws.yaw_rate_max_radps == base.laws.yaw_rate_max_radps
+    # The reference camera, no camera given, or the reference off: unchanged.
+    for same in (
+        ControllerConfig(camera_hfov_deg=122.0),
+        ControllerConfig(),
+        replace(base, laws=replace(base.laws, reference_hfov_deg=0.0)),
+    ):
+        assert at_camera(same) is same
+    # The run configuration hands its camera to the controller.
+    assert run_config({"camera.hfov_deg": 90}).controller().camera_hfov_deg == 90.0

@@ -79,3 +79,17 @@ def test_same_seed_same_run() -> None:
     first = drive(FaultKind.FREEZE, seed=3)[1].rows
     again = drive(FaultKind.FREEZE, seed=3)[1].rows
     assert first == again
+
+
+def test_a_covered_side_at_a_turn_is_not_taken_for_its_opening() -> None:
+    # benchmarks/faults.py's one collision before the vanished-side rule: the L turn (a left
+    # turn), seed 2, the right half covered from half-way (25.81 s) for 3 s. The covered side
+    # read as an opening and the robot turned right into the corner; now the two right regions
+    # that were valid one perceive step before count as vanished, the turn follows the
+    # imbalance seen then (left), and the run reaches the goal.
+    config = apply_overrides(RunConfig(), {"camera.width_px": 188, "camera.height_px": 120})
+    fault = SensorFault(kind=FaultKind.OCCLUDE_RIGHT, at_s=25.81, duration_s=3.0)
+    config = dataclasses.replace(config, sensor=SensorConfig(faults=(fault,)))
+    metrics = run_episode("l-turn", seed=2, config=config, plots=False)
+    assert metrics.outcome == "goal"
+    assert metrics.min_clearance_m > 0.3

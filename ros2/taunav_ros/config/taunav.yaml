@@ -67,18 +67,24 @@
       kf_turn: 1.3
       km: 0.1
       km_turn: 1.0
+      reference_hfov_deg: 122.0
       reference_speed_mps: 0.5
       speed_max_mps: 2.0
       yaw_rate_max_radps: 1.0
     scene:
       confirm_count: 2
+      corner_centre_tau_s: 4.0
+      corner_turn_rad: 0.785
       obstacle_balance_s: 0.5
       obstacle_centre_tau_s: 3.5
       obstacle_confirm_count: 1
       obstacle_inner_ratio: 0.85
+      opening_jump_s: 2.0
+      opening_memory_s: 8.0
       turn_centre_tau_s: 6.0
       turn_imbalance_s: 1.0
       urgent_centre_tau_s: 1.0
+      wall_across_ratio: 1.6
     safety:
       clock_reset_s: 1.0
       lost_timeout_s: 1.5
@@ -186,18 +192,24 @@
       kf_turn: 1.3
       km: 0.1
       km_turn: 1.0
+      reference_hfov_deg: 122.0
       reference_speed_mps: 0.5
       speed_max_mps: 2.0
       yaw_rate_max_radps: 1.0
     scene:
       confirm_count: 2
+      corner_centre_tau_s: 4.0
+      corner_turn_rad: 0.785
       obstacle_balance_s: 0.5
       obstacle_centre_tau_s: 3.5
       obstacle_confirm_count: 1
       obstacle_inner_ratio: 0.85
+      opening_jump_s: 2.0
+      opening_memory_s: 8.0
       turn_centre_tau_s: 6.0
       turn_imbalance_s: 1.0
       urgent_centre_tau_s: 1.0
+      wall_across_ratio: 1.6
     safety:
       clock_reset_s: 1.0
       lost_timeout_s: 1.5

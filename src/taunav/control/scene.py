@@ -179,13 +179,12 @@ def classify_scene(  # noqa: PLR0911  # the rules
        smaller valid inner tau): OBSTACLE.
     5. Centre tau <= ``turn_centre_tau_s`` and |imbalance| >= ``turn_imbalance_s``: TURN
        towards the side with the larger taus.
-    6. A wall across the whole view, centre tau <= ``corner_centre_tau_s`` and every valid
-       side region within a factor ``wall_across_ratio`` of it (or, the centre missing, the
-       sides within that factor of each other and ``corner_centre_tau_s``), with a
-       remembered opening (``opened``):
-       TURN towards it. A bend sharper than the camera's view shows no opening
-       at its corner, only the wall beyond; the side opened earlier, when the wall beside the
-       robot ended (:func:`opened_side`).
+    6. A wall across the whole view (centre tau <= ``corner_centre_tau_s``, every valid side
+       region within a factor ``wall_across_ratio`` of it; or, the centre missing, the sides
+       within that factor of each other and within ``corner_centre_tau_s``) with a remembered
+       opening (``opened``): TURN towards it. A bend sharper than the camera's view shows no
+       opening at its corner, only the wall beyond; the side opened earlier, when the wall
+       beside the robot ended (:func:`opened_side`).
     7. Otherwise CORRIDOR.
 
     Args:
@@ -271,8 +270,8 @@ class SceneState:
         opened: The side last seen to open (:func:`opened_side`), None = none yet.
         opened_s: Stamp of the taus that showed it, seconds.
         remembered: The mode is a turn towards the remembered opening (rule 6 of
-            :func:`classify_scene`), made at the saturated yaw rate: its taus show no side
-            roomier, so the turn law would not turn.
+            :func:`classify_scene`): its taus show no side roomier, so the turn law would not
+            turn; the controller turns in place by ``corner_turn_rad`` at the saturated rate.
     """
 
     mode: Scene = Scene.LOST
