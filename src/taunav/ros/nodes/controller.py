@@ -91,8 +91,11 @@ class ControllerCore:
 
     @staticmethod
     def _make_stage(run: RunConfig) -> ControlStage:
+        # The node takes no camera parameter (TauValues carries no focal length): the gains
+        # act as given (laws.reference_hfov_deg), not scaled for the run's default camera.
+        controller = replace(run.controller(), camera_hfov_deg=None)
         return ControlStage(
-            layout=RoiLayout.preset(run.layout), tau=run.tau, controller=run.controller(),
+            layout=RoiLayout.preset(run.layout), tau=run.tau, controller=controller,
             speed_mps=run.robot.speed_mps,
         )  # fmt: skip
 
