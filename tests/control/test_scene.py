@@ -260,6 +260,12 @@ def test_update_scene_remembers_the_previous_taus() -> None:
     assert state.raw is Scene.TURN_LEFT
     with pytest.raises(InputError, match=r"SceneState\.taus: expected RoiTaus or None"):
         SceneState(taus=(1.0, 2.0))  # type: ignore[arg-type]
+    with pytest.raises(InputError, match=r"SceneState\.opened: expected a Side or None"):
+        SceneState(opened="left")  # type: ignore[arg-type]
+    with pytest.raises(InputError, match=r"expected a finite opened_s and a bool remembered"):
+        SceneState(opened_s=math.nan)
+    with pytest.raises(InputError, match=r"expected a finite opened_s and a bool remembered"):
+        SceneState(remembered=1)  # type: ignore[arg-type]
 
 
 # The 105 degree bend (2.2 m, 90 degree camera, seed 1): the inner wall ends at 21.77 s and the

@@ -20,7 +20,7 @@ from taunav.experiments.families import (
     family_parameters,
     family_world,
 )
-from taunav.sim.world import world_clearance_m
+from taunav.sim.world import World, world_clearance_m
 
 
 def test_straight_corridor_geometry() -> None:
@@ -56,6 +56,10 @@ def test_l_bend_matches_the_l_turn_layout() -> None:
 )  # fmt: skip
 def test_bend_walls_stay_half_a_width_from_the_centreline(width, bend, leg, exit_) -> None:
     world = BendFamily(width_m=width, leg_m=leg, exit_m=exit_, bend_deg=bend).world()
+    assert_walls_half_a_width_away(world, width)
+
+
+def assert_walls_half_a_width_away(world: World, width: float) -> None:
     line = np.asarray(world.centreline)
     # sample the centreline away from its ends (the walls are open there)
     samples = [a + t * (b - a) for a, b in itertools.pairwise(line)
@@ -121,11 +125,7 @@ def test_two_bend_walls_stay_half_a_width_from_the_centreline(width, bend, then,
     reach = width / 2 * (math.tan(math.radians(bend) / 2) + math.tan(math.radians(abs(then)) / 2))
     world = BendFamily(width_m=width, leg_m=10.0, exit_m=10.0, bend_deg=bend, then_deg=then,
                        gap_m=reach + extra).world()  # fmt: skip
-    line = np.asarray(world.centreline)
-    samples = [a + t * (b - a) for a, b in itertools.pairwise(line)
-               for t in np.linspace(0.05, 0.95, 9)]  # fmt: skip
-    clearance = world_clearance_m(world, np.asarray(samples))
-    assert clearance == pytest.approx(np.full(len(samples), width / 2), abs=1e-6)
+    assert_walls_half_a_width_away(world, width)
 
 
 def test_two_bend_values_are_named() -> None:
