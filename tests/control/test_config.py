@@ -192,6 +192,8 @@ def test_at_camera_scales_side_tau_gains_and_thresholds() -> None:
         ControllerConfig(camera_hfov_deg=122.0),
         ControllerConfig(),
         replace(base, laws=replace(base.laws, reference_hfov_deg=0.0)),
+        # A field of view from a focal length (CameraInfo) within rounding of the reference.
+        ControllerConfig(camera_hfov_deg=122.0 + 1e-12),
     ):
         assert at_camera(same) is same
     # The run configuration hands its camera to the controller.

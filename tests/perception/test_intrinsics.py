@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING
 
 import cv2
@@ -54,6 +55,20 @@ def test_camera_info_pin() -> None:
     assert camera.distortion == tuple(D)
     assert camera.has_distortion
     assert camera.principal_point_px(width=752, height=480) == (380.0, 230.0)
+
+
+def test_hfov_is_the_view_of_the_focal_length() -> None:
+    # fx = W / 2: the image edge is as far from the centre as the focal length, 45 degrees
+    # each side. The simulator's camera (camera.focal_x_px = (W / 2) / tan(hfov / 2)) gives
+    # back its hfov, and the view does not depend on where the principal point is.
+    assert CameraIntrinsics(width=752, height=480, fx=376, fy=376, cx=375.5, cy=239.5).hfov_deg == (
+        pytest.approx(90.0)
+    )
+    f = 0.5 * 376 / math.tan(math.radians(61.0))
+    camera = CameraIntrinsics(width=376, height=240, fx=f, fy=f, cx=120.0, cy=100.0)
+    assert camera.hfov_deg == pytest.approx(122.0, abs=1e-12)
+    # Half the image at the same lens: half the width and half the focal length.
+    assert camera.scaled_to(width=188, height=120).hfov_deg == pytest.approx(122.0, abs=1e-12)
 
 
 def test_principal_point_scales_with_the_image() -> None:

@@ -57,7 +57,7 @@ def test_the_controller_and_combined_nodes_take_every_adapter_option_they_use() 
 
     assert options(Node.FLOW) == ["ros.image_transport"]
     assert options(Node.TAU) == ["ros.use_camera_info", "ros.yaw_rate_source"]
-    assert options(Node.CONTROLLER) == ["ros.cmd_vel_stamped", "ros.tick_hz"]
+    assert options(Node.CONTROLLER) == ["ros.cmd_vel_stamped", "ros.tick_hz", "ros.use_camera_info"]
     assert options(Node.COMBINED) == [
         "ros.cmd_vel_stamped", "ros.image_transport", "ros.publish_debug_image",
         "ros.publish_flow", "ros.publish_taus", "ros.tick_hz", "ros.use_camera_info",

@@ -1074,6 +1074,28 @@ def _turning(count: int) -> tuple[list[np.ndarray], list[float]]:
     return images, rates
 
 
+def test_the_controller_scales_its_gains_for_the_camera_info(graph: Ros1Graph) -> None:
+    # TauValues has no focal length: the controller node takes the camera's field of view,
+    # 2 atan(W / (2 fx)), from CameraInfo (ros.use_camera_info) and logs the scaling; an
+    # uncalibrated CameraInfo (K all zero) is refused with a line that says so.
+    from sensor_msgs.msg import CameraInfo  # noqa: PLC0415  # only after the rospy check
+
+    ns = "/fov"
+    node = graph.node("controller", f"__ns:={ns}")
+    info_pub = rospy.Publisher(f"{ns}/front/camera_info", CameraInfo, queue_size=1, latch=True)
+    wait_until(graph, lambda: info_pub.get_num_connections() > 0, timeout_s=30,
+               what="the controller's CameraInfo subscription")  # fmt: skip
+    info_pub.publish(CameraInfo(width=WIDTH, height=HEIGHT))  # uncalibrated
+    wait_until(graph, lambda: "not calibrated" in node.log(), timeout_s=10,
+               what="the line about an uncalibrated CameraInfo")  # fmt: skip
+    fx = WIDTH / 2.0  # a 90 degree camera
+    info_pub.publish(CameraInfo(width=WIDTH, height=HEIGHT,
+                                K=[fx, 0.0, (WIDTH - 1) / 2, 0.0, fx, (HEIGHT - 1) / 2, 0.0, 0.0,
+                                   1.0]))  # fmt: skip
+    wait_until(graph, lambda: "camera field of view 90.0 deg" in node.log(), timeout_s=10,
+               what="the line about the scaled gains")  # fmt: skip
+
+
 @pytest.mark.filterwarnings("ignore:TauStage:UserWarning")  # the stage's own, once
 def test_the_combined_node_derotates_with_the_imu_and_says_when_it_is_missing(
     graph: Ros1Graph, msgs: Any

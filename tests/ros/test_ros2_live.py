@@ -200,6 +200,10 @@ def test_camera_info_sets_the_principal_point_and_bad_ones_are_logged(graph: Gra
     tau = graph.start(TauNode)
     ignoring = graph.start(TauNode, name="tau_ignoring", parameter_overrides={
         "ros.use_camera_info": False})  # fmt: skip
+    controller = graph.start(ControllerNode)
+    combined = graph.start(CombinedNode)
+    blind = graph.start(ControllerNode, name="controller_ignoring", parameter_overrides={
+        "ros.use_camera_info": False})  # fmt: skip
     probe = graph.probe
     publisher = probe.publisher(TOPICS["camera_info"], ros.CameraInfo)
     probe.wait_connected()
@@ -218,6 +222,19 @@ def test_camera_info_sets_the_principal_point_and_bad_ones_are_logged(graph: Gra
     # Tau is measured from K's (cx, cy), not the image centre ((W - 1) / 2, (H - 1) / 2).
     assert tau.core.principal_point_px(width=WIDTH, height=HEIGHT) == (90.5, 62.0)
     assert ignoring.core.intrinsics is None  # ros.use_camera_info = false
+    # The controller and combined nodes scale their gains for the camera's field of view,
+    # 2 atan(W / (2 fx)) (laws.reference_hfov_deg, at_camera): TauValues has no focal length.
+    hfov_deg = math.degrees(2.0 * math.atan(WIDTH / 200.0))
+    wait_until(lambda: controller.core.camera_hfov_deg is not None, timeout_s=5.0,
+               what="the controller's field of view")  # fmt: skip
+    assert controller.core.camera_hfov_deg == pytest.approx(hfov_deg)
+    assert controller.core.effective_config.camera_hfov_deg == pytest.approx(hfov_deg)
+    wait_until(lambda: combined.core.intrinsics is not None, timeout_s=5.0,
+               what="the combined node's intrinsics")  # fmt: skip
+    assert combined.core.effective_config.camera_hfov_deg == pytest.approx(hfov_deg)
+    wait_until(lambda: any("field of view" in s for s in graph.logs("controller")),
+               timeout_s=5.0, what="the controller's log line")  # fmt: skip
+    assert blind.core.camera_hfov_deg is None  # ros.use_camera_info = false
 
 
 def test_compressed_images_and_the_real_time_sim(graph: Graph) -> None:

@@ -215,7 +215,9 @@ def test_sim_node_parameters_are_the_shared_table() -> None:
 
 def test_option_specs_declare_what_each_node_uses() -> None:
     assert [s.name for s in option_specs("optical_flow")] == ["ros.image_transport"]
-    assert [s.name for s in option_specs("controller")] == ["ros.tick_hz", "ros.cmd_vel_stamped"]
+    assert [s.name for s in option_specs("controller")] == [
+        "ros.tick_hz", "ros.use_camera_info", "ros.cmd_vel_stamped",
+    ]  # fmt: skip
     combined = {s.name: s for s in option_specs("combined")}
     assert combined["ros.publish_debug_image"].default is False
     assert combined["ros.image_transport"].choices == ("raw", "compressed")

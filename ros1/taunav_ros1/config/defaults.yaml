@@ -37,7 +37,7 @@ taunav_tau:
   perception:
     derotation: none  # NONE (default) or IMU: remove the rotational flow predicted from the measured yaw rate and the camera intrinsics from each feature's flow before tau (Derotation; the Tau stage applies it, the tracker ignores it).
   ros:
-    use_camera_info: true  # Take the principal point from sensor_msgs/CameraInfo when published.
+    use_camera_info: true  # Take the principal point (tau, combined) and the field of view the controller's gains are scaled for (controller, combined) from sensor_msgs/CameraInfo when published.
     yaw_rate_source: imu  # With perception.derotation = imu, where the yaw rate comes from: imu (sensor_msgs/Imu angular_velocity.z on /imu/data, mounted z up) or odom (nav_msgs/Odometry twist.twist.angular.z on /odom); topics remappable. Subscribed only while derotation is imu. Read at start.
   tau:
     approach_fraction: 0.5  # The inward component must also be at least this fraction of the flow's magnitude (0.5: within 60 degrees of pointing straight at the principal point), so that a sideways flow (rotation, noise along a wall) is not read as an approach. Range: [0, 1].
@@ -105,6 +105,7 @@ taunav_controller:
   ros:
     cmd_vel_stamped: false  # Publish geometry_msgs/TwistStamped instead of Twist (stamped with the node's clock, frame base_link), as Clearpath's ROS 2 Jazzy robots take on cmd_vel. Read at start.
     tick_hz: 10.0  # Rate of the safety timer of the controller and combined nodes (it stops the robot when perception stops arriving), Hz, in [1, 1000].
+    use_camera_info: true  # Take the principal point (tau, combined) and the field of view the controller's gains are scaled for (controller, combined) from sensor_msgs/CameraInfo when published.
   safety:
     clock_reset_s: 1.0  # A stamp this many seconds or more before the previous one is a clock restart (replay loop, simulator reset): the controller resets and starts over. Smaller backward steps and repeated stamps are ignored. Seconds. Range: (0, 3600].
     lost_timeout_s: 1.5  # Seconds since the last perceive step that saw a usable scene (not lost) after which, once a later perceive step has failed (or, in continuous mode, a frame came without flow), the command is zero speed and the recovery takes over (recovery.*). Perception that keeps succeeding never stops the robot, however long a cycle is. Range: (0, 3600].
@@ -226,7 +227,7 @@ taunav_combined:
     publish_flow: false  # Combined node: also publish OpticalFlow.
     publish_taus: false  # Combined node: also publish the per-frame TauValues.
     tick_hz: 10.0  # Rate of the safety timer of the controller and combined nodes (it stops the robot when perception stops arriving), Hz, in [1, 1000].
-    use_camera_info: true  # Take the principal point from sensor_msgs/CameraInfo when published.
+    use_camera_info: true  # Take the principal point (tau, combined) and the field of view the controller's gains are scaled for (controller, combined) from sensor_msgs/CameraInfo when published.
     yaw_rate_source: imu  # With perception.derotation = imu, where the yaw rate comes from: imu (sensor_msgs/Imu angular_velocity.z on /imu/data, mounted z up) or odom (nav_msgs/Odometry twist.twist.angular.z on /odom); topics remappable. Subscribed only while derotation is imu. Read at start.
   safety:
     clock_reset_s: 1.0  # A stamp this many seconds or more before the previous one is a clock restart (replay loop, simulator reset): the controller resets and starts over. Smaller backward steps and repeated stamps are ignored. Seconds. Range: (0, 3600].

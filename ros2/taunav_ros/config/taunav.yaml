@@ -138,6 +138,7 @@
     layout: reference
     ros:
       tick_hz: 10.0
+      use_camera_info: true
       cmd_vel_stamped: false
 /**/combined:
   ros__parameters:

@@ -485,7 +485,9 @@ def at_camera(config: ControllerConfig) -> ControllerConfig:
         A new configuration (``config`` itself when nothing scales).
     """
     hfov_deg, ref_deg = config.camera_hfov_deg, config.laws.reference_hfov_deg
-    if hfov_deg is None or ref_deg <= 0.0 or hfov_deg == ref_deg:
+    # A field of view computed from a focal length (CameraInfo) lands within rounding of the
+    # reference; the gains stay bit for bit the ones given.
+    if hfov_deg is None or ref_deg <= 0.0 or math.isclose(hfov_deg, ref_deg, rel_tol=1e-9):
         return config
     ratio = math.tan(math.radians(hfov_deg) / 2.0) / math.tan(math.radians(ref_deg) / 2.0)
     laws = config.laws

@@ -248,7 +248,9 @@ def replay_bag(
         out_dir: Folder for ``replay.mcap``, ``taus.csv`` and ``timeline.png`` (created).
         image_topic: Camera topic; None = ``/front/image_raw`` if present, else the only one.
         config: Perception and controller configuration; None = defaults.
-        intrinsics: Camera intrinsics (principal point, distortion); None = image centre.
+        intrinsics: Camera intrinsics (principal point, distortion, and the field of view the
+            controller's gains are scaled for, as the live node takes them from CameraInfo);
+            None = the image centre and ``camera.hfov_deg`` of ``config``.
         undistort: Undistort feature positions with ``intrinsics``' distortion.
         debug_hz: Most annotated images per second of bag time; None = every frame, 0 = none.
         tick_hz: Rate of the node's safety timer on the bag's clock, > 0.

@@ -97,6 +97,17 @@ class CameraIntrinsics:
         object.__setattr__(self, "distortion", coefficients)
 
     @property
+    def hfov_deg(self) -> float:
+        """Horizontal field of view, degrees: ``2 atan(width / (2 fx))`` (``camera.hfov_deg``).
+
+        The width of the view a camera with this focal length and image width has; the region
+        layout is in fractions of the width, so this is what the controller's gains scale for
+        (:func:`taunav.config.control.at_camera`). An off-centre principal point shifts the
+        view, it does not widen it.
+        """
+        return math.degrees(2.0 * math.atan(0.5 * self.width / self.fx))
+
+    @property
     def has_distortion(self) -> bool:
         """Whether any distortion coefficient is non-zero."""
         return any(c != 0.0 for c in self.distortion)

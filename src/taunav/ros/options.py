@@ -86,7 +86,9 @@ class AdapterOptions:
     Attributes:
         tick_hz: Rate of the safety timer of the controller and combined nodes (it stops the
             robot when perception stops arriving), Hz, in [1, 1000].
-        use_camera_info: Take the principal point from sensor_msgs/CameraInfo when published.
+        use_camera_info: Take the principal point (tau, combined) and the field of view the
+            controller's gains are scaled for (controller, combined) from sensor_msgs/CameraInfo
+            when published.
         image_transport: raw (sensor_msgs/Image) or compressed (CompressedImage on
             <image topic>/compressed). Read at start.
         publish_flow: Combined node: also publish OpticalFlow.
@@ -139,7 +141,7 @@ NODE_OPTIONS: Final = MappingProxyType(
     {
         "optical_flow": ("image_transport",),
         "tau_computation": ("use_camera_info", "yaw_rate_source"),
-        "controller": ("tick_hz", "cmd_vel_stamped"),
+        "controller": ("tick_hz", "use_camera_info", "cmd_vel_stamped"),
         "combined": tuple(f.name for f in fields(AdapterOptions)),
     }
 )

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import pytest
 
 import taunav.sim
@@ -79,6 +81,29 @@ def test_combined_debug_image_and_intrinsics() -> None:
     assert core.on_camera_info(height=120, width=188, k=[1.0] * 8, d=[]) is False
     with pytest.raises(InputError, match="CameraIntrinsics"):
         core.set_intrinsics((80.0, 50.0))  # type: ignore[arg-type]
+
+
+def test_combined_scales_the_gains_for_the_camera_of_the_intrinsics() -> None:
+    # The gains hold for a 122 degree camera (laws.reference_hfov_deg); intrinsics with
+    # fx = W / 2 are a 90 degree camera, whose side taus read tan(61 deg) / tan(45 deg) = 1.80
+    # times larger for the same walls: kf scales by tan(45 deg) / tan(61 deg) (at_camera).
+    log = Log()
+    core = CombinedCore(log=log)
+    assert core.camera_hfov_deg == 122.0  # camera.hfov_deg of the run: the gains as given
+    kf = core.effective_config.laws.kf
+    k = [94.0, 0.0, 93.5, 0.0, 94.0, 59.5, 0.0, 0.0, 1.0]
+    assert core.on_camera_info(height=120, width=188, k=k, d=[])
+    assert core.camera_hfov_deg == pytest.approx(90.0)
+    r = math.tan(math.radians(45.0)) / math.tan(math.radians(61.0))
+    assert core.effective_config.laws.kf == pytest.approx(kf * r)
+    assert len([line for line in log if "field of view 90.0 deg" in line]) == 1
+    # The same intrinsics again (CameraInfo comes with every frame): nothing starts over.
+    core.on_camera_info(height=120, width=188, k=k, d=[])
+    assert len([line for line in log if "field of view" in line]) == 1
+    # A new parameter set keeps the camera's scaling.
+    apply_parameters(core, {"robot.speed_mps": 0.4})
+    assert core.effective_config.camera_hfov_deg == pytest.approx(90.0)
+    assert core.effective_config.laws.kf == pytest.approx(kf * r * 0.4 / 0.5)  # at_speed too
 
 
 def test_combined_safety_timer_and_parameters() -> None:

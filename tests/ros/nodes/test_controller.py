@@ -137,6 +137,30 @@ def test_controller_parameter_change_at_run_time() -> None:
     assert yaw[30] == pytest.approx(0.2)
 
 
+def test_camera_info_scales_the_gains_for_the_field_of_view() -> None:
+    # fx = W / 2 is a 90 degree camera: the gains on side taus scale by
+    # r = tan(45 deg) / tan(61 deg) = 0.5543 (laws.reference_hfov_deg 122; at_camera), so the
+    # turn of test_controller_cycle_pin, 0.2 rad/s, becomes 0.2 r = 0.1109 rad/s.
+    log = Log()
+    core = ControllerCore(log=log)
+    assert core.camera_hfov_deg is None
+    assert core.on_camera_info(height=H, width=W, k=[0.0] * 9, d=[]) is False  # uncalibrated
+    assert any("CameraInfo ignored" in line for line in log)
+    assert core.camera_hfov_deg is None
+    k = [W / 2, 0.0, (W - 1) / 2, 0.0, W / 2, (H - 1) / 2, 0.0, 0.0, 1.0]
+    assert core.on_camera_info(height=H, width=W, k=k, d=[]) is True
+    assert core.camera_hfov_deg == pytest.approx(90.0)
+    assert core.config.camera_hfov_deg == pytest.approx(90.0)
+    lines = [line for line in log if "field of view 90.0 deg" in line]
+    assert len(lines) == 1
+    assert core.on_camera_info(height=H, width=W, k=k, d=[]) is True  # CameraInfo repeats
+    assert len([line for line in log if "field of view" in line]) == 1
+    yaw = [core.on_taus(taus_msg(n / HZ)).angular_z for n in range(20)]
+    r = math.tan(math.radians(45.0)) / math.tan(math.radians(61.0))
+    assert yaw[:12] == [0.0] * 12
+    assert yaw[12:20] == pytest.approx([0.2 * r] * 8)
+
+
 # -- CombinedCore ----------------------------------------------------------------------------
 
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Final
 
 import cv2
@@ -28,9 +28,11 @@ from taunav.ros.nodes.common import (
     _check_type,
     _decode,
     _default_log,
+    _hfov_line,
     _Intrinsics,
     _Problem,
     _Problems,
+    _rescaled,
     _resumed_after_gap,
     _Stamp,
     _stamp_problem,
@@ -47,8 +49,10 @@ if TYPE_CHECKING:
     import numpy as np
     import numpy.typing as npt
 
+    from taunav.config.control import ControllerConfig
     from taunav.control.scene import Scene
     from taunav.control.spa import ControlOutput
+    from taunav.perception.intrinsics import CameraIntrinsics
     from taunav.perception.roi import RoiLayout
     from taunav.pipeline import TauStage
     from taunav.ros.convert import CompressedImageData
@@ -130,7 +134,7 @@ class CombinedCore(_CameraInput, _YawRateInput):
         self._watchdog = _Watchdog(log, "combined")
         self._options = NodeOptions(undistort=undistort)
         self._run = run
-        self._pipeline = Pipeline(run.pipeline(undistort=undistort))
+        self._pipeline = self._build(run, undistort=undistort)
         self._size: tuple[int, ...] | None = None
         self._twist = TwistData.stop()
         self._output: ControlOutput | None = None
@@ -185,11 +189,52 @@ class CombinedCore(_CameraInput, _YawRateInput):
         if run_config == self._run and options.undistort == self._options.undistort:
             self._options = options  # node.yaw_rate_max_age_s: read at each frame
             return
-        pipeline = Pipeline(run_config.pipeline(undistort=options.undistort))
-        pipeline.tau_stage.set_intrinsics(self._intrinsics.camera)
-        self._pipeline = pipeline
+        self._pipeline = self._build(run_config, undistort=options.undistort)
         self._size = None
         self._run, self._options = run_config, options
+
+    @property
+    def effective_config(self) -> ControllerConfig:
+        """The controller configuration in effect: scaled for the camera and the speed."""
+        return self._pipeline.control_stage.controller.effective_config
+
+    @property
+    def camera_hfov_deg(self) -> float:
+        """The field of view the controller's gains are scaled for, degrees (``at_camera``)."""
+        return self._hfov_deg(self._run)
+
+    def _hfov_deg(self, run: RunConfig) -> float:
+        """The intrinsics' field of view once known, else ``camera.hfov_deg`` of ``run``."""
+        camera = self._intrinsics.camera
+        return run.camera.hfov_deg if camera is None else camera.hfov_deg
+
+    def _build(self, run: RunConfig, *, undistort: bool) -> Pipeline:
+        """The pipeline of ``run``, its controller scaled for the camera of the intrinsics."""
+        config = run.pipeline(undistort=undistort)
+        controller = replace(config.controller, camera_hfov_deg=self._hfov_deg(run))
+        pipeline = Pipeline(replace(config, controller=controller))
+        pipeline.tau_stage.set_intrinsics(self._intrinsics.camera)
+        return pipeline
+
+    def set_intrinsics(self, intrinsics: CameraIntrinsics) -> None:
+        """Measure tau from the calibrated principal point; scale the gains for its view.
+
+        The controller's gains hold for a ``laws.reference_hfov_deg`` camera; the intrinsics
+        give this camera's (:attr:`CameraIntrinsics.hfov_deg`). A field of view that differs
+        from the one the controller is scaled for starts the pipeline over with the gains
+        scaled (logged): CameraInfo normally arrives with the first images, so this happens
+        once, before the robot has moved.
+
+        Raises:
+            InputError: If ``intrinsics`` is not a CameraIntrinsics.
+        """
+        super().set_intrinsics(intrinsics)
+        hfov_deg = self.camera_hfov_deg
+        if not _rescaled(self._pipeline.control_stage.controller.config.camera_hfov_deg, hfov_deg):
+            return
+        self._pipeline = self._build(self._run, undistort=self._options.undistort)
+        self._size = None
+        self._log(_hfov_line(self.node_name, hfov_deg, self._run.laws.reference_hfov_deg))
 
     def reset(self) -> None:
         """Start over: tracks, cycle and stamps."""

@@ -225,6 +225,25 @@ def _check_type(name: str, value: object, kind: type) -> None:
         raise ConfigError(msg)
 
 
+#: A field of view within this of the one the controller's gains are scaled for keeps the
+#: controller, degrees: CameraInfo repeats with every frame, and a recalibration by a fraction of
+#: a pixel is no reason to start the cycle over.
+_HFOV_TOLERANCE_DEG: Final = 0.05
+
+
+def _rescaled(scaled_deg: float | None, hfov_deg: float) -> bool:
+    """Whether a controller scaled for ``scaled_deg`` must be rebuilt for ``hfov_deg``."""
+    return scaled_deg is None or abs(hfov_deg - scaled_deg) >= _HFOV_TOLERANCE_DEG
+
+
+def _hfov_line(owner: str, hfov_deg: float, reference_deg: float) -> str:
+    """The log line of a controller rescaled for a camera's field of view."""
+    return (
+        f"{owner}: camera field of view {hfov_deg:.1f} deg (CameraInfo): controller gains scaled "
+        f"from laws.reference_hfov_deg {reference_deg:g} deg; the cycle starts over"
+    )
+
+
 class _Intrinsics:
     """The principal point source of a tau-computing core: CameraInfo / YAML intrinsics."""
 

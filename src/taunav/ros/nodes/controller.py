@@ -9,14 +9,17 @@ from taunav.config import RobotConfig
 from taunav.config.control import ControllerConfig
 from taunav.control.spa import Phase
 from taunav.errors import InputError
+from taunav.perception.intrinsics import intrinsics_from_camera_info
 from taunav.perception.roi import LayoutPreset, RoiLayout, TauFilterConfig
 from taunav.pipeline import ControlStage
 from taunav.ros.convert import TwistData, command_to_twist, samples_from_wire
 from taunav.ros.nodes.common import (
     _check_type,
     _default_log,
+    _hfov_line,
     _Problem,
     _Problems,
+    _rescaled,
     _run_with,
     _Stamp,
     _stamp_problem,
@@ -27,6 +30,8 @@ from taunav.ros.nodes.common import (
 from taunav.ros.params import NodeOptions
 
 if TYPE_CHECKING:
+    from collections.abc import Sequence
+
     from taunav.config import RunConfig
     from taunav.control.scene import Scene
     from taunav.control.spa import ControlOutput
@@ -81,7 +86,8 @@ class ControllerCore:
             tau=tau_config, layout=layout,
         )  # fmt: skip
         self._options = NodeOptions()
-        self._stage = self._make_stage(self._run)
+        self._camera_hfov_deg: float | None = None
+        self._stage = self._make_stage(self._run, None)
         self._log = log
         self._problems = _Problems(log)
         self._guard = _StampGuard()
@@ -90,10 +96,11 @@ class ControllerCore:
         self._twist = TwistData.stop()
 
     @staticmethod
-    def _make_stage(run: RunConfig) -> ControlStage:
-        # The node takes no camera parameter (TauValues carries no focal length): the gains
-        # act as given (laws.reference_hfov_deg), not scaled for the run's default camera.
-        controller = replace(run.controller(), camera_hfov_deg=None)
+    def _make_stage(run: RunConfig, hfov_deg: float | None) -> ControlStage:
+        # The node takes no camera parameter and TauValues carries no focal length: the field
+        # of view is CameraInfo's (on_camera_info), and until one arrives the gains act as
+        # given (laws.reference_hfov_deg), not scaled for the run's default camera.
+        controller = replace(run.controller(), camera_hfov_deg=hfov_deg)
         return ControlStage(
             layout=RoiLayout.preset(run.layout), tau=run.tau, controller=controller,
             speed_mps=run.robot.speed_mps,
@@ -103,6 +110,11 @@ class ControllerCore:
     def config(self) -> ControllerConfig:
         """The controller configuration in use."""
         return self._stage.controller.config
+
+    @property
+    def effective_config(self) -> ControllerConfig:
+        """The configuration in effect: scaled for the camera (CameraInfo) and the speed."""
+        return self._stage.controller.effective_config
 
     @property
     def speed_mps(self) -> float:
@@ -136,9 +148,38 @@ class ControllerCore:
         """What the controller decided at the last accepted message."""
         return self._output
 
+    @property
+    def camera_hfov_deg(self) -> float | None:
+        """The camera's field of view from CameraInfo, degrees; None = none received yet."""
+        return self._camera_hfov_deg
+
+    def on_camera_info(
+        self, *, height: int, width: int, k: Sequence[float], d: Sequence[float]
+    ) -> bool:
+        """Scale the gains for the camera of a sensor_msgs/CameraInfo (its focal length).
+
+        The region taus of a narrower camera are larger for the same walls
+        (:func:`taunav.config.control.at_camera`), and TauValues does not say which camera
+        measured them. A field of view that differs from the one in use starts the cycle over
+        (logged); a repeat changes nothing.
+
+        Returns:
+            False (logged) if the CameraInfo is unusable (not calibrated, K malformed).
+        """
+        try:
+            hfov_deg = intrinsics_from_camera_info(height, width, k, d).hfov_deg
+        except InputError as exc:
+            self._problems.report(_Problem.CAMERA_INFO, f"controller: CameraInfo ignored: {exc}")
+            return False
+        if _rescaled(self._camera_hfov_deg, hfov_deg):
+            self._camera_hfov_deg = hfov_deg
+            self._stage = self._make_stage(self._run, hfov_deg)
+            self._log(_hfov_line(self.node_name, hfov_deg, self._run.laws.reference_hfov_deg))
+        return True
+
     def reconfigure(self, run_config: RunConfig, options: NodeOptions) -> None:
         """Use new parameters; the cycle restarts with a fresh sense phase."""
-        self._stage = self._make_stage(run_config)
+        self._stage = self._make_stage(run_config, self._camera_hfov_deg)
         self._run, self._options = run_config, options
         self._guard.reset()
 

@@ -11,7 +11,8 @@ with the ROS 2 adapter, and so are the parameter names, defaults and topics.
   /optical_flow (taunav_msgs/OpticalFlow).
 - ``tau`` (``taunav_tau``): /optical_flow and /front/camera_info -> /tau_values
   (taunav_msgs/TauValues, per frame, -1 = missing).
-- ``controller`` (``taunav_controller``): /tau_values -> /jackal_velocity_controller/cmd_vel
+- ``controller`` (``taunav_controller``): /tau_values (+ /front/camera_info, for the field
+  of view its gains are scaled for) -> /jackal_velocity_controller/cmd_vel
   (geometry_msgs/Twist, or TwistStamped with ``~ros/cmd_vel_stamped``); a timer stops the
   robot when perception is lost.
 - ``combined`` (``taunav_combined``): /front/image_raw and camera_info -> cmd_vel in one
@@ -344,9 +345,15 @@ class ControllerNode:
         self._lock = threading.Lock()
         self._modes = _ModeLog(rospy)
         self._commands = _Commander(api, options, self._core, self._lock)
+        if options.use_camera_info:
+            self._info = _IntrinsicsInput(api, self._camera_info, self._warn)
         self._subscriber = rospy.Subscriber(
             topic("taus"), api.tau_values, self._on_taus, queue_size=_DATA_QUEUE
         )
+
+    def _camera_info(self, *, height: int, width: int, k: list[float], d: list[float]) -> bool:
+        with self._lock:
+            return bool(self._core.on_camera_info(height=height, width=width, k=k, d=d))
 
     def _on_taus(self, msg: Any) -> None:
         try:

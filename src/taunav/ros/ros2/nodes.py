@@ -6,7 +6,8 @@ Nodes (default names; thesis 4.2 and DESIGN.md section 6 for the topics):
   ``<image>/compressed``) on ``/front/image_raw`` -> taunav_msgs/OpticalFlow on ``/optical_flow``.
 - :class:`TauNode` ``tau_computation``: ``/optical_flow`` (+ sensor_msgs/CameraInfo on
   ``/front/camera_info``) -> taunav_msgs/TauValues on ``/tau_values``, one per frame.
-- :class:`ControllerNode` ``controller``: ``/tau_values`` -> geometry_msgs/Twist on
+- :class:`ControllerNode` ``controller``: ``/tau_values`` (+ CameraInfo on
+  ``/front/camera_info``: the field of view its gains are scaled for) -> geometry_msgs/Twist on
   ``/jackal_velocity_controller/cmd_vel``, plus a safety timer (``ros.tick_hz``) that commands
   zero speed when TauValues stop arriving.
 - :class:`CombinedNode` ``combined``: image in, Twist out in one process (lowest latency);
@@ -472,9 +473,17 @@ class ControllerNode(_TickShell):
         )  # fmt: skip
         self._start_commanding()
         self._subscribe(ros.TauValues, TOPICS["taus"], _RELIABLE_DEPTH, self._on_taus)
+        self._subscribe(
+            ros.CameraInfo, TOPICS["camera_info"], ros.qos.qos_profile_sensor_data,
+            self._on_camera_info,
+        )  # fmt: skip
 
     def _on_taus(self, msg: Any) -> None:
         self._publish(self._core.on_taus(taus_from_msg(msg)))
+
+    def _on_camera_info(self, msg: Any) -> None:
+        if self._options.use_camera_info:
+            self._core.on_camera_info(height=msg.height, width=msg.width, k=msg.k, d=msg.d)
 
 
 class CombinedNode(_TickShell):
