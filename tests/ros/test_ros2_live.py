@@ -218,20 +218,20 @@ def test_camera_info_sets_the_principal_point_and_bad_ones_are_logged(graph: Gra
     info.width, info.height = WIDTH, HEIGHT
     info.k = [100.0, 0.0, 90.5, 0.0, 100.0, 62.0, 0.0, 0.0, 1.0]
     publisher.publish(info)
-    wait_until(lambda: tau.core.intrinsics is not None, timeout_s=5.0, what="the intrinsics")
-    # Tau is measured from K's (cx, cy), not the image centre ((W - 1) / 2, (H - 1) / 2).
-    assert tau.core.principal_point_px(width=WIDTH, height=HEIGHT) == (90.5, 62.0)
+    # Tau is measured from K's (cx, cy), not the image centre ((W - 1) / 2, (H - 1) / 2). Waited
+    # for, not read once: the core takes the intrinsics before its Tau stage does, on the
+    # executor's thread, and this test reads on another.
+    wait_until(lambda: tau.core.principal_point_px(width=WIDTH, height=HEIGHT) == (90.5, 62.0),
+               timeout_s=5.0, what="the intrinsics' principal point")  # fmt: skip
     assert ignoring.core.intrinsics is None  # ros.use_camera_info = false
     # The controller and combined nodes scale their gains for the camera's field of view,
     # 2 atan(W / (2 fx)) (laws.reference_hfov_deg, at_camera): TauValues has no focal length.
     hfov_deg = math.degrees(2.0 * math.atan(WIDTH / 200.0))
-    wait_until(lambda: controller.core.camera_hfov_deg is not None, timeout_s=5.0,
-               what="the controller's field of view")  # fmt: skip
+    wait_until(lambda: controller.core.effective_config.camera_hfov_deg == pytest.approx(hfov_deg),
+               timeout_s=5.0, what="the controller's field of view")  # fmt: skip
     assert controller.core.camera_hfov_deg == pytest.approx(hfov_deg)
-    assert controller.core.effective_config.camera_hfov_deg == pytest.approx(hfov_deg)
-    wait_until(lambda: combined.core.intrinsics is not None, timeout_s=5.0,
-               what="the combined node's intrinsics")  # fmt: skip
-    assert combined.core.effective_config.camera_hfov_deg == pytest.approx(hfov_deg)
+    wait_until(lambda: combined.core.effective_config.camera_hfov_deg == pytest.approx(hfov_deg),
+               timeout_s=5.0, what="the combined node's field of view")  # fmt: skip
     wait_until(lambda: any("field of view" in s for s in graph.logs("controller")),
                timeout_s=5.0, what="the controller's log line")  # fmt: skip
     assert blind.core.camera_hfov_deg is None  # ros.use_camera_info = false
