@@ -15,7 +15,6 @@ from taunav.control.scene import (
     Scene,
     SceneState,
     classify_scene,
-    held_taus,
     opened_side,
     scene_applicable,
     side_imbalance_s,
@@ -329,60 +328,3 @@ def test_update_scene_remembers_an_opening_for_opening_memory_s() -> None:
     for taus in (BEFORE_OPEN, OPENED, WALL_ACROSS):
         state = update_scene(state, taus, config=off)
     assert (state.opened, state.mode, state.remembered) == (None, Scene.CORRIDOR, False)
-
-
-def test_held_taus_cap_the_opened_side_at_the_wall_it_had() -> None:
-    # The opening at 21.77 s: the far-left rose from 2.61 to 6.20 s. Held at the wall's 2.61 s
-    # (and its inner region's 7.68 s) the left reads as before, the right as measured.
-    held = held_taus(OPENED, Side.LEFT, (2.61, 7.68))
-    assert (held.far_left, held.left, held.right, held.far_right) == (2.61, 7.68, 6.20, 3.71)
-    # Nearer than the wall it had is kept (the robot drifted towards that side); a region
-    # missing stays missing; a cap of NaN (no valid value before) leaves the region alone.
-    near = replace(OPENED, far_left=2.0, left=NAN)
-    held = held_taus(near, Side.LEFT, (2.61, 7.68))
-    assert held.far_left == 2.0
-    assert math.isnan(held.left)
-    assert held_taus(OPENED, Side.RIGHT, (NAN, 5.0)) == replace(OPENED, right=5.0)
-
-
-def test_a_narrow_camera_holds_the_opened_side_until_it_turns() -> None:
-    before = (
-        replace(BEFORE_OPEN, far_left=2.80, left=7.90, stamp_s=19.77),
-        replace(BEFORE_OPEN, far_left=2.70, stamp_s=20.43),
-        BEFORE_OPEN,
-    )
-    state = SceneState(mode=Scene.CORRIDOR)
-    for taus in (*before, OPENED):
-        state = update_scene(state, taus, config=MEMORY, camera_hfov_deg=64.0)
-    # The wall it had: the median far and inner taus of the three steps before the opening
-    # (far 2.80, 2.70, 2.61; inner 7.90, 7.68, 7.68).
-    assert (state.held, state.wall_s, state.turned) == (Side.LEFT, (2.70, 7.68), False)
-    # The default camera (and an unknown one) holds nothing: ch. 8's law as it was.
-    for hfov_deg in (122.0, None):
-        plain = SceneState(mode=Scene.CORRIDOR)
-        for taus in (*before, OPENED):
-            plain = update_scene(plain, taus, config=MEMORY, camera_hfov_deg=hfov_deg)
-        assert (plain.opened, plain.held) == (Side.LEFT, None)
-    # Nor does a rise in the first steps from rest, before there were three to measure a wall.
-    start = SceneState(mode=Scene.CORRIDOR)
-    for taus in (BEFORE_OPEN, OPENED):
-        start = update_scene(start, taus, config=MEMORY, camera_hfov_deg=64.0)
-    assert (start.opened, start.held) == (Side.LEFT, None)
-    # The wall across turns towards the opening; after that turn nothing is held any more
-    # (the next corridor is another one), until another side opens.
-    turned = update_scene(state, WALL_ACROSS, config=MEMORY, camera_hfov_deg=64.0)
-    assert (turned.mode, turned.turned, turned.held) == (Scene.TURN_LEFT, True, None)
-    after = update_scene(turned, replace(CORRIDOR, stamp_s=28.0), config=MEMORY,
-                         camera_hfov_deg=64.0)  # fmt: skip
-    assert (after.opened, after.held) == (Side.LEFT, None)
-
-
-def test_scene_state_checks_the_hold() -> None:
-    with pytest.raises(InputError, match=r"SceneState\.held"):
-        SceneState(held="left")  # type: ignore[arg-type]
-    with pytest.raises(InputError, match="wall_s"):
-        SceneState(wall_s=(1.0,))  # type: ignore[arg-type]
-    with pytest.raises(InputError, match="wall_s"):
-        SceneState(wall_s=(1.0, math.inf))
-    with pytest.raises(InputError, match="turned"):
-        SceneState(turned=1)  # type: ignore[arg-type]

@@ -50,16 +50,3 @@ def test_a_120_degree_bend_needs_the_remembered_opening() -> None:
     # the study at this camera and speed).
     off = run_config({**CAMERA, "scene.opening_memory_s": 0.0})
     assert run_episode(world, seed=0, config=off, plots=False).outcome == "collision"
-
-
-def test_a_64_degree_camera_holds_the_opened_side_through_a_z_turn() -> None:
-    # A 64 degree camera's far regions see a wall 1.1 m beside the path 1.8-3.5 m ahead, so the
-    # Z-turn's first opening shows metres before its corner; Tau Balancing steered into it and
-    # cut the inner corner (0 of 6 seeds in the study, 4 of 6 held). Held at the wall it had
-    # (scene.opening_hold_hfov_deg), the robot drives on to the wall across and turns there.
-    world = BendFamily(width_m=2.2, bend_deg=90, then_deg=-90, gap_m=3.2).world()
-    narrow = {**CAMERA, "camera.hfov_deg": 64}
-    metrics = run_episode(world, seed=1, config=run_config(narrow), plots=False)
-    assert metrics.outcome == "goal"
-    off = run_config({**narrow, "scene.opening_hold_hfov_deg": 0.0})
-    assert run_episode(world, seed=1, config=off, plots=False).outcome == "collision"

@@ -79,7 +79,6 @@
       obstacle_centre_tau_s: 3.5
       obstacle_confirm_count: 1
       obstacle_inner_ratio: 0.85
-      opening_hold_hfov_deg: 80.0
       opening_jump_s: 2.0
       opening_memory_s: 8.0
       turn_centre_tau_s: 6.0
@@ -206,7 +205,6 @@
       obstacle_centre_tau_s: 3.5
       obstacle_confirm_count: 1
       obstacle_inner_ratio: 0.85
-      opening_hold_hfov_deg: 80.0
       opening_jump_s: 2.0
       opening_memory_s: 8.0
       turn_centre_tau_s: 6.0

@@ -246,19 +246,6 @@ class SceneConfig:
     steps (or the far region lost) that counts as the side opening, seconds; scales with the
     speed as the imbalance thresholds do, but not with the camera: the jump is from the wall
     beside the robot to what lies beyond its end."""
-    opening_hold_hfov_deg: Annotated[float, Field(ge=0.0, lt=180.0)] = 80.0
-    """Cameras narrower than this (``ControllerConfig.camera_hfov_deg``, degrees) hold the
-    corridor law's opened side at the wall it had; 0 = never. A narrow camera's far region
-    looks far ahead (at 64 degrees it sees a wall 1.1 m beside the path 1.8-3.5 m ahead), so
-    it shows the opening of a bend metres before the corner, and Tau Balancing steers into
-    it and cuts the inner corner. While an opening is remembered and no turn towards it has
-    been made, the opened side's far and inner taus are capped at their median values of the
-    three perceive steps before it opened (:func:`taunav.control.scene.held_taus`): the law
-    keeps the robot where it was between the walls until the wall across the path turns it.
-    On the hard-geometry worlds with 6 seeds this took the 64 degree camera from 25 to 31 of
-    96 episodes; held at 90 degrees (whose far region sees the opening 1.1-2.2 m before the
-    corner, the 122 degree one's when it is beside the robot), an earlier form went from 69
-    to 64: hence the default between them."""
     corner_centre_tau_s: Annotated[float, Field(gt=0.0, le=1000.0)] = 4.0
     """Centre tau at or below which a wall across the view turns towards a remembered
     opening, seconds (2 m at 0.5 m/s). The turn is made in place (``corner_turn_rad`` per act

@@ -19,8 +19,7 @@ passes in and gets back, so one noisy sense phase does not flip the mode.
 from __future__ import annotations
 
 import math
-import statistics
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from enum import Enum
 from typing import TYPE_CHECKING, Final
 
@@ -38,7 +37,6 @@ __all__ = [
     "Scene",
     "SceneState",
     "classify_scene",
-    "held_taus",
     "opened_side",
     "scene_applicable",
     "side_imbalance_s",
@@ -64,11 +62,6 @@ class Scene(Enum):
     def side(self) -> Side | None:
         """The turn direction of a turn, the wall side of a single wall; else None."""
         return _SCENE_SIDE.get(self)
-
-    @staticmethod
-    def turn_towards(side: Side) -> Scene:
-        """The turn towards ``side``."""
-        return Scene.TURN_LEFT if side is Side.LEFT else Scene.TURN_RIGHT
 
 
 #: Earlier perceive steps an opening is measured against (:func:`opened_side`): about 2 s of
@@ -122,44 +115,6 @@ def opened_side(history: Sequence[RoiTaus], taus: RoiTaus, *, jump_s: float) -> 
         if lost or now_s - min(before) >= jump_s:
             opened.append(side)
     return opened[0] if len(opened) == 1 else None
-
-
-def _side_names(side: Side) -> tuple[str, str]:
-    """The RoiTaus fields of a side's far and inner regions."""
-    return ("far_left", "left") if side is Side.LEFT else ("far_right", "right")
-
-
-def _wall_before(history: Sequence[RoiTaus], side: Side) -> tuple[float, float]:
-    """The median valid far and inner taus of ``side`` in ``history`` (NaN: none valid).
-
-    The median, not the smallest: one perceive step's low reading (the first from rest, a
-    noisy one) is no wall.
-    """
-    far, inner = (
-        [v for t in history if not math.isnan(v := getattr(t, name))] for name in _side_names(side)
-    )
-    return (
-        statistics.median(far) if far else math.nan,
-        statistics.median(inner) if inner else math.nan,
-    )
-
-
-def held_taus(taus: RoiTaus, side: Side, wall_s: tuple[float, float]) -> RoiTaus:
-    """``taus`` with ``side``'s far and inner taus capped at ``wall_s`` (far, inner), seconds.
-
-    The opening seen on ``side`` is ahead, not beside: Tau Balancing on these taus reads that
-    side as the wall it was before the opening (``scene.opening_hold_hfov_deg``), so it
-    neither steers into the opening nor lets the robot drift towards it. A region missing in
-    ``taus`` stays missing; a NaN cap leaves its region as measured.
-    """
-    far_s, inner_s = wall_s
-
-    def cap(tau_s: float, limit_s: float) -> float:
-        return tau_s if math.isnan(tau_s) or math.isnan(limit_s) else min(tau_s, limit_s)
-
-    if side is Side.LEFT:
-        return replace(taus, far_left=cap(taus.far_left, far_s), left=cap(taus.left, inner_s))
-    return replace(taus, far_right=cap(taus.far_right, far_s), right=cap(taus.right, inner_s))
 
 
 def _wall_across(taus: RoiTaus, centre_s: float, config: SceneConfig) -> bool:
@@ -278,7 +233,7 @@ def classify_scene(  # noqa: PLR0911  # the rules
     if centre_s <= config.turn_centre_tau_s and abs(imbalance_s) >= config.turn_imbalance_s:
         return Scene.TURN_LEFT if imbalance_s > 0.0 else Scene.TURN_RIGHT
     if opened is not None and _wall_across(taus, centre_s, config):
-        return Scene.turn_towards(opened)
+        return Scene.TURN_LEFT if opened is Side.LEFT else Scene.TURN_RIGHT
     return Scene.CORRIDOR
 
 
@@ -317,13 +272,6 @@ class SceneState:
         remembered: The mode is a turn towards the remembered opening (rule 6 of
             :func:`classify_scene`): its taus show no side roomier, so the turn law would not
             turn; the controller turns in place by ``corner_turn_rad`` at the saturated rate.
-        wall_s: The far and inner taus of the opened side before it opened, seconds (smallest
-            of the :data:`OPENING_STEPS` perceive steps before; NaN = none valid, or fewer
-            steps than that since the start), what :func:`held_taus` caps at.
-        turned: A turn towards the remembered opening has been the mode since it opened.
-        held: The side whose taus the corridor law reads held (:func:`held_taus`): an opening
-            remembered, no turn towards it yet, and a camera narrower than
-            ``opening_hold_hfov_deg``; None = none.
     """
 
     mode: Scene = Scene.LOST
@@ -335,9 +283,6 @@ class SceneState:
     opened: Side | None = None
     opened_s: float = 0.0
     remembered: bool = False
-    wall_s: tuple[float, float] = (math.nan, math.nan)
-    turned: bool = False
-    held: Side | None = None
 
     def __post_init__(self) -> None:
         for name in ("mode", "raw", "candidate"):
@@ -347,24 +292,10 @@ class SceneState:
         if isinstance(self.count, bool) or not isinstance(self.count, int) or self.count < 0:
             msg = f"SceneState.count: expected an integer >= 0, got {self.count!r}"
             raise InputError(msg)
-        remembered: object = self.remembered  # typed: callers may pass anything at run time
-        for name in ("opened", "held"):
-            side: object = getattr(self, name)
-            if side is not None and not isinstance(side, Side):
-                msg = f"SceneState.{name}: expected a Side or None, got {side!r}"
-                raise InputError(msg)
-        wall: object = self.wall_s
-        turned: object = self.turned
-        if not (
-            isinstance(wall, tuple)
-            and len(wall) == 2
-            and all(isinstance(v, float) and not math.isinf(v) for v in wall)
-            and isinstance(turned, bool)
-        ):
-            msg = (
-                "SceneState: expected wall_s two floats (finite or NaN) and a bool turned, got "
-                f"{wall!r}, {turned!r}"
-            )
+        opened: object = self.opened  # typed objects: callers may pass anything at run time
+        remembered: object = self.remembered
+        if opened is not None and not isinstance(opened, Side):
+            msg = f"SceneState.opened: expected a Side or None, got {opened!r}"
             raise InputError(msg)
         if not math.isfinite(self.opened_s) or not isinstance(remembered, bool):
             msg = (
@@ -378,13 +309,7 @@ class SceneState:
             raise InputError(msg)
 
 
-def update_scene(
-    state: SceneState,
-    taus: RoiTaus,
-    *,
-    config: SceneConfig,
-    camera_hfov_deg: float | None = None,
-) -> SceneState:
+def update_scene(state: SceneState, taus: RoiTaus, *, config: SceneConfig) -> SceneState:
     """Advance the scene hysteresis by one perceive step.
 
     The mode switches to a new scene once it has been seen in ``config.confirm_count``
@@ -398,34 +323,23 @@ def update_scene(
     (:func:`opened_side` between the last :data:`OPENING_STEPS` perceive steps' taus and these),
     and a CORRIDOR
     classification within that time of it is classified again with the remembered side
-    (rule 6 of :func:`classify_scene`); a turn that rule gives is adopted at once. With a
-    camera narrower than ``config.opening_hold_hfov_deg``, a CORRIDOR step with the opening
-    remembered and no turn towards it made yet holds the opened side (``.held``; the
-    controller steers on :func:`held_taus`).
+    (rule 6 of :func:`classify_scene`); a turn that rule gives is adopted at once.
 
     Args:
         state: The state returned by the previous call (``SceneState()`` to start).
         taus: Region taus of this perceive step, seconds.
         config: Thresholds and hysteresis.
-        camera_hfov_deg: Horizontal field of view of the camera the taus come from, degrees;
-            None = unknown (nothing is held).
 
     Returns:
         The new state; ``.mode`` is the scene to act on, ``.raw`` this step's classification.
     """
     opened, opened_s = state.opened, state.opened_s
-    wall_s, turned = state.wall_s, state.turned
     history: tuple[RoiTaus, ...] = ()
     if config.opening_memory_s > 0.0:
         if state.history:
             side = opened_side(state.history, taus, jump_s=config.opening_jump_s)
             if side is not None:
                 opened, opened_s = side, taus.stamp_s
-                # The wall it had needs the full history: the first steps from rest are no
-                # measure of a wall (a rise then is the start, not an opening).
-                full = len(state.history) == OPENING_STEPS
-                wall_s = _wall_before(state.history, side) if full else (math.nan, math.nan)
-                turned = False
         history = (*state.history, taus)[-OPENING_STEPS:]
     recent = (
         opened
@@ -437,19 +351,11 @@ def update_scene(
     if recent is not None and raw is Scene.CORRIDOR:
         raw = classify_scene(taus, config=config, previous=state.taus, opened=recent)
         remembered = raw is not Scene.CORRIDOR
-    narrow = camera_hfov_deg is not None and camera_hfov_deg < config.opening_hold_hfov_deg
-    held = (
-        recent
-        if narrow and not turned and raw is Scene.CORRIDOR and not all(map(math.isnan, wall_s))
-        else None
-    )
 
     def state_of(mode: Scene, count: int, *, remembered: bool = False) -> SceneState:
-        towards = opened is not None and mode is Scene.turn_towards(opened)
         return SceneState(
             mode=mode, raw=raw, candidate=raw, count=count, taus=taus, history=history,
-            opened=opened, opened_s=opened_s, remembered=remembered, wall_s=wall_s,
-            turned=turned or towards, held=held,
+            opened=opened, opened_s=opened_s, remembered=remembered,
         )  # fmt: skip
 
     if raw is state.mode:

@@ -90,7 +90,6 @@ from taunav.control.scene import (
     Scene,
     SceneState,
     classify_scene,
-    held_taus,
     scene_applicable,
     update_scene,
 )
@@ -448,10 +447,7 @@ class SpaController:
         laws = self._effective.laws
         taus = self._track_centre(taus, self._speed_mps)
         previous_mode = self._scene.mode
-        self._scene = update_scene(
-            self._scene, taus, config=self._effective.scene,
-            camera_hfov_deg=self._config.camera_hfov_deg,
-        )  # fmt: skip
+        self._scene = update_scene(self._scene, taus, config=self._effective.scene)
         mode, raw = self._scene.mode, self._scene.raw
         self._last_perceive_ok = mode is not Scene.LOST
         if self._last_perceive_ok:
@@ -489,11 +485,6 @@ class SpaController:
             steer = Scene.CORRIDOR if scene_applicable(Scene.CORRIDOR, taus) else raw
             yaw = choose_yaw_rate(steer, taus, laws=laws, c_single_wall_s=self._c_single_wall_s)
         else:
-            held = self._scene.held
-            if held is not None and mode is Scene.CORRIDOR:
-                # A narrow camera saw the opening metres before the corner: balance on the
-                # wall it had there, so as not to steer into the opening (opening_hold_hfov_deg).
-                taus = held_taus(taus, held, self._scene.wall_s)
             yaw = choose_yaw_rate(
                 mode,
                 taus,
