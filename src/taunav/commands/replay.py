@@ -45,7 +45,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         type=Path,
         default=None,
         metavar="FILE.yaml",
-        help="camera calibration (ROS camera_calibration YAML): principal point, distortion",
+        help=(
+            "camera calibration (ROS camera_calibration YAML): principal point, distortion, and "
+            "the field of view the controller's gains are scaled for"
+        ),
     )
     parser.add_argument(
         "--undistort",
