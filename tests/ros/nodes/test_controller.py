@@ -159,6 +159,10 @@ def test_camera_info_scales_the_gains_for_the_field_of_view() -> None:
     r = math.tan(math.radians(45.0)) / math.tan(math.radians(61.0))
     assert yaw[:12] == [0.0] * 12
     assert yaw[12:20] == pytest.approx([0.2 * r] * 8)
+    # A new parameter set keeps the camera's scaling.
+    apply_parameters(core, {"spa.alpha_s": 0.3})
+    assert core.effective_config.camera_hfov_deg == pytest.approx(90.0)
+    assert core.effective_config.laws.kf == pytest.approx(0.2 * r)
 
 
 # -- CombinedCore ----------------------------------------------------------------------------

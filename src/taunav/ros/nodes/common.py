@@ -236,6 +236,23 @@ def _rescaled(scaled_deg: float | None, hfov_deg: float) -> bool:
     return scaled_deg is None or abs(hfov_deg - scaled_deg) >= _HFOV_TOLERANCE_DEG
 
 
+def _camera_info_intrinsics(
+    problems: _Problems,
+    owner: str,
+    *,
+    height: int,
+    width: int,
+    k: Sequence[float],
+    d: Sequence[float],
+) -> CameraIntrinsics | None:
+    """The intrinsics of a sensor_msgs/CameraInfo; None (reported) if unusable."""
+    try:
+        return intrinsics_from_camera_info(height, width, k, d)
+    except InputError as exc:
+        problems.report(_Problem.CAMERA_INFO, f"{owner}: CameraInfo ignored: {exc}")
+        return None
+
+
 def _hfov_line(owner: str, hfov_deg: float, reference_deg: float) -> str:
     """The log line of a controller rescaled for a camera's field of view."""
     return (
@@ -447,12 +464,12 @@ class _CameraInput(abc.ABC):
         self, *, height: int, width: int, k: Sequence[float], d: Sequence[float]
     ) -> bool:
         """Take the intrinsics of a sensor_msgs/CameraInfo; logs and returns False if unusable."""
-        try:
-            self.set_intrinsics(intrinsics_from_camera_info(height, width, k, d))
-        except InputError as exc:
-            text = f"{self._intrinsics.owner}: CameraInfo ignored: {exc}"
-            self._problems.report(_Problem.CAMERA_INFO, text)
+        intrinsics = _camera_info_intrinsics(
+            self._problems, self._intrinsics.owner, height=height, width=width, k=k, d=d
+        )
+        if intrinsics is None:
             return False
+        self.set_intrinsics(intrinsics)
         return True
 
     def principal_point_px(self, *, width: int, height: int) -> tuple[float, float]:

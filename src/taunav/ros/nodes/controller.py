@@ -9,11 +9,11 @@ from taunav.config import RobotConfig
 from taunav.config.control import ControllerConfig
 from taunav.control.spa import Phase
 from taunav.errors import InputError
-from taunav.perception.intrinsics import intrinsics_from_camera_info
 from taunav.perception.roi import LayoutPreset, RoiLayout, TauFilterConfig
 from taunav.pipeline import ControlStage
 from taunav.ros.convert import TwistData, command_to_twist, samples_from_wire
 from taunav.ros.nodes.common import (
+    _camera_info_intrinsics,
     _check_type,
     _default_log,
     _hfov_line,
@@ -166,11 +166,12 @@ class ControllerCore:
         Returns:
             False (logged) if the CameraInfo is unusable (not calibrated, K malformed).
         """
-        try:
-            hfov_deg = intrinsics_from_camera_info(height, width, k, d).hfov_deg
-        except InputError as exc:
-            self._problems.report(_Problem.CAMERA_INFO, f"controller: CameraInfo ignored: {exc}")
+        intrinsics = _camera_info_intrinsics(
+            self._problems, self.node_name, height=height, width=width, k=k, d=d
+        )
+        if intrinsics is None:
             return False
+        hfov_deg = intrinsics.hfov_deg
         if _rescaled(self._camera_hfov_deg, hfov_deg):
             self._camera_hfov_deg = hfov_deg
             self._stage = self._make_stage(self._run, hfov_deg)

@@ -161,14 +161,17 @@ class _ImageInput:
 
 
 class _IntrinsicsInput:
-    """Subscribes to camera_info and hands its size, K and D to ``apply``.
+    """Subscribes to camera_info and hands its size, K and D to the core, under the node's lock.
 
-    ``apply`` is the core's ``on_camera_info``, which ignores repeats and logs an uncalibrated
-    camera.
+    The core's ``on_camera_info`` (tau, controller, combined) ignores repeats and logs an
+    uncalibrated camera.
     """
 
-    def __init__(self, api: Api, apply: Callable[..., bool], warn: Callable[[str], None]) -> None:
-        self._apply = apply
+    def __init__(
+        self, api: Api, core: Any, lock: threading.Lock, warn: Callable[[str], None]
+    ) -> None:
+        self._core = core
+        self._lock = lock
         self._warn = warn
         self.subscriber = api.rospy.Subscriber(
             topic("camera_info"), api.camera_info, self._on_info, queue_size=1
@@ -180,7 +183,8 @@ class _IntrinsicsInput:
         except (AttributeError, TypeError, ValueError) as exc:
             self._warn(f"camera_info ignored: cannot read the message ({exc})")
             return
-        self._apply(height=height, width=width, k=k, d=d)
+        with self._lock:
+            self._core.on_camera_info(height=height, width=width, k=k, d=d)
 
 
 class _YawRateInput:
@@ -311,15 +315,11 @@ class TauNode:
         self._lock = threading.Lock()
         self._publisher = rospy.Publisher(topic("taus"), api.tau_values, queue_size=_DATA_QUEUE)
         if options.use_camera_info:
-            self._info = _IntrinsicsInput(api, self._camera_info, self._warn)
+            self._info = _IntrinsicsInput(api, self._core, self._lock, self._warn)
         self._yaw_rate = _YawRateInput(api, options, self._core, self._lock, self._warn)
         self._subscriber = rospy.Subscriber(
             topic("flow"), api.optical_flow, self._on_flow, queue_size=_DATA_QUEUE
         )
-
-    def _camera_info(self, *, height: int, width: int, k: list[float], d: list[float]) -> bool:
-        with self._lock:
-            return bool(self._core.on_camera_info(height=height, width=width, k=k, d=d))
 
     def _on_flow(self, msg: Any) -> None:
         try:
@@ -346,14 +346,10 @@ class ControllerNode:
         self._modes = _ModeLog(rospy)
         self._commands = _Commander(api, options, self._core, self._lock)
         if options.use_camera_info:
-            self._info = _IntrinsicsInput(api, self._camera_info, self._warn)
+            self._info = _IntrinsicsInput(api, self._core, self._lock, self._warn)
         self._subscriber = rospy.Subscriber(
             topic("taus"), api.tau_values, self._on_taus, queue_size=_DATA_QUEUE
         )
-
-    def _camera_info(self, *, height: int, width: int, k: list[float], d: list[float]) -> bool:
-        with self._lock:
-            return bool(self._core.on_camera_info(height=height, width=width, k=k, d=d))
 
     def _on_taus(self, msg: Any) -> None:
         try:
@@ -389,13 +385,9 @@ class CombinedNode:
         self._taus = rospy.Publisher(topic("taus"), api.tau_values, queue_size=_DATA_QUEUE)
         self._debug = rospy.Publisher(topic("debug_image"), api.image, queue_size=1)
         if options.use_camera_info:
-            self._info = _IntrinsicsInput(api, self._camera_info, self._warn)
+            self._info = _IntrinsicsInput(api, self._core, self._lock, self._warn)
         self._yaw_rate = _YawRateInput(api, options, self._core, self._lock, self._warn)
         self._input = _ImageInput(api, options.image_transport, self._on_image, self._warn)
-
-    def _camera_info(self, *, height: int, width: int, k: list[float], d: list[float]) -> bool:
-        with self._lock:
-            return bool(self._core.on_camera_info(height=height, width=width, k=k, d=d))
 
     def _on_image(self, data: ImageData | CompressedImageData) -> None:
         with self._lock:

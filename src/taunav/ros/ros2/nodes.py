@@ -221,6 +221,19 @@ class _Shell:
             msg_type, topic, self._guarded(topic, callback), qos, callback_group=self._group
         )
 
+    def _subscribe_camera_info(self) -> None:
+        """CameraInfo on the camera-info topic, handed to the core's ``on_camera_info``.
+
+        Read while ``ros.use_camera_info`` is true (the tau, controller and combined nodes).
+        """
+
+        def on_camera_info(msg: Any) -> None:
+            if self._options.use_camera_info:
+                self._core.on_camera_info(height=msg.height, width=msg.width, k=msg.k, d=msg.d)
+
+        sensor = self._ros.qos.qos_profile_sensor_data
+        self._subscribe(self._ros.CameraInfo, TOPICS["camera_info"], sensor, on_camera_info)
+
     def _subscribe_images(self, callback: Callable[[Any], None]) -> None:
         """Images on the image topic, raw or compressed as ``ros.image_transport`` says."""
         sensor = self._ros.qos.qos_profile_sensor_data
@@ -423,10 +436,7 @@ class TauNode(_Shell):
         self._yaw_rate = _YawRateSubscription(self)
         self._yaw_rate.sync()
         self._subscribe(ros.OpticalFlow, TOPICS["flow"], _RELIABLE_DEPTH, self._on_flow)
-        self._subscribe(
-            ros.CameraInfo, TOPICS["camera_info"], ros.qos.qos_profile_sensor_data,
-            self._on_camera_info,
-        )  # fmt: skip
+        self._subscribe_camera_info()
 
     def _parameters_changed(self) -> None:
         self._yaw_rate.sync()
@@ -435,10 +445,6 @@ class TauNode(_Shell):
         taus = self._core.on_flow(_flow_from_msg(msg))
         if taus is not None:
             self._taus.publish(taus_to_msg(self._ros, taus))
-
-    def _on_camera_info(self, msg: Any) -> None:
-        if self._options.use_camera_info:
-            self._core.on_camera_info(height=msg.height, width=msg.width, k=msg.k, d=msg.d)
 
 
 class ControllerNode(_TickShell):
@@ -473,17 +479,10 @@ class ControllerNode(_TickShell):
         )  # fmt: skip
         self._start_commanding()
         self._subscribe(ros.TauValues, TOPICS["taus"], _RELIABLE_DEPTH, self._on_taus)
-        self._subscribe(
-            ros.CameraInfo, TOPICS["camera_info"], ros.qos.qos_profile_sensor_data,
-            self._on_camera_info,
-        )  # fmt: skip
+        self._subscribe_camera_info()
 
     def _on_taus(self, msg: Any) -> None:
         self._publish(self._core.on_taus(taus_from_msg(msg)))
-
-    def _on_camera_info(self, msg: Any) -> None:
-        if self._options.use_camera_info:
-            self._core.on_camera_info(height=msg.height, width=msg.width, k=msg.k, d=msg.d)
 
 
 class CombinedNode(_TickShell):
@@ -524,7 +523,7 @@ class CombinedNode(_TickShell):
         self._yaw_rate = _YawRateSubscription(self)  # before the images (see TauNode)
         self._yaw_rate.sync()
         self._subscribe_images(self._on_image)
-        self._subscribe(ros.CameraInfo, TOPICS["camera_info"], sensor, self._on_camera_info)
+        self._subscribe_camera_info()
 
     def _parameters_changed(self) -> None:
         self._yaw_rate.sync()
@@ -539,10 +538,6 @@ class CombinedNode(_TickShell):
             self._taus.publish(taus_to_msg(self._ros, out.taus))
         if options.publish_debug_image and out.flow is not None:
             self._debug.publish(image_to_msg(self._ros, self._core.debug_image()))
-
-    def _on_camera_info(self, msg: Any) -> None:
-        if self._options.use_camera_info:
-            self._core.on_camera_info(height=msg.height, width=msg.width, k=msg.k, d=msg.d)
 
 
 # -- console entry points ------------------------------------------------------------------
